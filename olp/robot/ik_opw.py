@@ -1,0 +1,293 @@
+"""Closed-form inverse kinematics for ortho-parallel arms with a spherical wrist (OPW).
+
+The arm's geometry is derived from the URDF chain at q = 0, never typed twice: axis 1 vertical
+through the base origin, axes 2 and 3 horizontal and parallel, axes 4-6 meeting in the wrist centre.
+The wrist centre fixes q1..q3 (a planar two-link problem after removing q1, with a lateral offset b),
+the orientation fixes q4..q6 (a z-y-z Euler problem in a basis built from the wrist axes).
+Eight branches: shoulder front/back x elbow up/down x wrist noflip/flip.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from olp.robot.kinematics import Chain
+
+TOL = 1e-9  # geometric tolerance for recognising the structure
+
+
+class NotOpw(Exception):
+    """The chain is not ortho-parallel with a spherical wrist; the message says why."""
+
+
+def _wrap(a):
+    return np.remainder(np.asarray(a) + np.pi, 2.0 * np.pi) - np.pi
+
+
+def _closest_points(p1, d1, p2, d2):
+    w = p1 - p2
+    b = d1 @ d2
+    denom = 1.0 - b * b
+    if denom < 1e-12:
+        return None
+    s = (b * (d2 @ w) - (d1 @ w)) / denom
+    t = ((d2 @ w) - b * (d1 @ w)) / denom
+    return p1 + s * d1, p2 + t * d2
+
+
+def _nested(m: np.ndarray) -> tuple:
+    return tuple(tuple(float(x) for x in row) for row in m)
+
+
+@dataclass(frozen=True)
+class OpwGeometry:
+    """What the closed form needs, in the base frame of the arm at q = 0."""
+
+    s1: float  # axis 1 = s1 * z
+    s2: float  # axis 2 = s2 * y
+    s3: float
+    shoulder: complex  # axis 2 in the arm plane, x + i z
+    upper_arm: complex  # axis 2 -> axis 3
+    forearm: complex  # axis 3 -> wrist centre
+    lateral: float  # y of the wrist centre in the arm plane (the OPW "b")
+    wrist_in_flange: np.ndarray  # wrist centre in the flange frame
+    basis: np.ndarray  # columns e5 x e4, e5, e4: the wrist becomes Rz(q4) Ry(q5) Rz(sigma q6)
+    post_wrist: np.ndarray  # F5 F6 Fend: rotation folded out of the wrist
+    sigma: float  # axis 6 = sigma * axis 4 at q5 = 0
+    wrist_pre: tuple  # G = basis^T R_j4(0)^T as nested tuples: W = G Ry(-theta23) Rz(-q1') R P
+    wrist_post: tuple  # P = post_wrist^T basis
+
+    @property
+    def upper_arm_length(self) -> float:
+        return abs(self.upper_arm)
+
+    @property
+    def forearm_length(self) -> float:
+        return abs(self.forearm)
+
+    @property
+    def beta_diff(self) -> float:
+        return float(np.angle(self.forearm) - np.angle(self.upper_arm))
+
+    @property
+    def elbow_stretched(self) -> float:
+        """The planar elbow angle v at which the arm is stretched (wrist centre on the upper-arm line)."""
+        return float(np.angle(self.upper_arm) - np.angle(self.forearm))
+
+    @classmethod
+    def from_chain(cls, chain: Chain) -> "OpwGeometry":
+        if chain.dof != 6 or any(j.type not in ("revolute", "continuous") for j in chain.joints):
+            raise NotOpw("needs six revolute joints")
+        frames, flange = chain.fk_frames(np.zeros(6))
+        dirs = [f[:3, :3] @ j.axis for f, j in zip(frames, chain.joints)]
+        points = [f[:3, 3] for f in frames]
+        z, y = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
+        if abs(abs(dirs[0] @ z) - 1) > TOL or np.hypot(*points[0][:2]) > TOL:
+            raise NotOpw("axis 1 is not the vertical axis through the base origin")
+        if abs(abs(dirs[1] @ y) - 1) > TOL or abs(abs(dirs[2] @ y) - 1) > TOL:
+            raise NotOpw("axes 2 and 3 are not parallel to y at q = 0")
+        meet = _closest_points(points[3], dirs[3], points[4], dirs[4])
+        if meet is None or np.linalg.norm(meet[0] - meet[1]) > TOL:
+            raise NotOpw("axes 4 and 5 do not intersect")
+        centre = meet[0]
+        off6 = centre - points[5]
+        if np.linalg.norm(off6 - (off6 @ dirs[5]) * dirs[5]) > TOL:
+            raise NotOpw("axis 6 does not pass through the wrist centre")
+        rot = lambda m: m[:3, :3]  # noqa: E731
+        e4 = chain.joints[3].axis
+        f5, f6 = rot(chain.fixed[4]), rot(chain.fixed[5])
+        e5 = f5 @ chain.joints[4].axis
+        e6 = f5 @ f6 @ chain.joints[5].axis
+        if abs(e4 @ e5) > TOL or abs(e6 @ e5) > TOL or abs(abs(e4 @ e6) - 1) > TOL:
+            raise NotOpw("the wrist axes are not 4 perpendicular to 5, 6 parallel to 4 at q5 = 0")
+        xz = lambda p: complex(p[0], p[2])  # noqa: E731
+        basis = np.column_stack([np.cross(e5, e4), e5, e4])
+        return cls(
+            s1=float(np.sign(dirs[0] @ z)), s2=float(np.sign(dirs[1] @ y)), s3=float(np.sign(dirs[2] @ y)),
+            shoulder=xz(points[1]), upper_arm=xz(points[2]) - xz(points[1]), forearm=xz(centre) - xz(points[2]),
+            lateral=float(centre[1]),
+            wrist_in_flange=(np.linalg.inv(flange) @ np.append(centre, 1.0))[:3],
+            basis=basis,
+            post_wrist=f5 @ f6 @ rot(chain.end), sigma=float(np.sign(e4 @ e6)),
+            wrist_pre=_nested(basis.T @ rot(frames[3]).T),
+            wrist_post=_nested((f5 @ f6 @ rot(chain.end)).T @ basis),
+        )
+
+
+# Branch order of the 8 solutions: (shoulder, elbow, wrist) signs. Shoulder +1 = front (wrist centre
+# in front of axis 1), elbow -1 = up (the -acos root: A3 beyond the stretched angle), wrist +1 = the
+# q5 >= 0 root in the wrist basis.
+BRANCH_SIGNS = tuple(itertools.product((1.0, -1.0), (-1.0, 1.0), (1.0, -1.0)))
+
+
+class _Scalar:
+    """math functions for one pose (pure Python floats are far faster than numpy for a single pose)."""
+
+    atan2, sqrt, acos, cos, sin, hypot = (staticmethod(f) for f in (
+        math.atan2, math.sqrt, math.acos, math.cos, math.sin, math.hypot))
+
+    @staticmethod
+    def clip(x, lo, hi):
+        return lo if x < lo else hi if x > hi else x
+
+    @staticmethod
+    def where(cond, a, b):
+        return a if cond else b
+
+    @staticmethod
+    def wrap(a):
+        return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+    @staticmethod
+    def maximum(a, b):
+        return a if a > b else b
+
+    @staticmethod
+    def sign(a):
+        return math.copysign(1.0, a)
+
+
+class _Vector:
+    """numpy functions for a batch of poses."""
+
+    atan2, sqrt, acos, cos, sin, hypot, clip, where, maximum, sign = (staticmethod(f) for f in (
+        np.arctan2, np.sqrt, np.arccos, np.cos, np.sin, np.hypot, np.clip, np.where, np.maximum, np.sign))
+    wrap = staticmethod(_wrap)
+
+
+def _solve(geo: "OpwGeometry", rot, pos, q4_hint, xp):
+    """The closed form, written once for scalars (xp=_Scalar, rot/pos nested lists) and batches
+    (xp=_Vector, rot[i][j] and pos[i] are (N,) arrays). Yields (branch index, (q1..q6), reachable).
+
+    Sines and cosines come from the geometry (dot and cross products) wherever possible: fewer
+    transcendental calls is what makes the batch fast.
+    """
+    atan2, sqrt, acos, hypot, clip, where, wrap = xp.atan2, xp.sqrt, xp.acos, xp.hypot, xp.clip, xp.where, xp.wrap
+    cos, sin, maximum, sign = xp.cos, xp.sin, xp.maximum, xp.sign
+    w = geo.wrist_in_flange
+    cx = pos[0] + rot[0][0] * w[0] + rot[0][1] * w[1] + rot[0][2] * w[2]
+    cy = pos[1] + rot[1][0] * w[0] + rot[1][1] * w[1] + rot[1][2] * w[2]
+    cz = pos[2] + rot[2][0] * w[0] + rot[2][1] * w[1] + rot[2][2] * w[2]
+    b = geo.lateral
+    rho2 = cx * cx + cy * cy
+    reach_ok = rho2 >= b * b - 1e-15
+    radius = sqrt(maximum(rho2 - b * b, 0.0))
+    inv_rho2 = 1.0 / maximum(rho2, 1e-300)
+    # H = R P (P = post_wrist^T basis): only columns 0 and 2 of the wrist matrix are needed.
+    p, g = geo.wrist_post, geo.wrist_pre
+    h00 = rot[0][0] * p[0][0] + rot[0][1] * p[1][0] + rot[0][2] * p[2][0]
+    h10 = rot[1][0] * p[0][0] + rot[1][1] * p[1][0] + rot[1][2] * p[2][0]
+    h20 = rot[2][0] * p[0][0] + rot[2][1] * p[1][0] + rot[2][2] * p[2][0]
+    h02 = rot[0][0] * p[0][2] + rot[0][1] * p[1][2] + rot[0][2] * p[2][2]
+    h12 = rot[1][0] * p[0][2] + rot[1][1] * p[1][2] + rot[1][2] * p[2][2]
+    h22 = rot[2][0] * p[0][2] + rot[2][1] * p[1][2] + rot[2][2] * p[2][2]
+    l2, l3 = geo.upper_arm_length, geo.forearm_length
+    sx, sz = geo.shoulder.real, geo.shoulder.imag
+    ux, uz, fx, fz = geo.upper_arm.real, geo.upper_arm.imag, geo.forearm.real, geo.forearm.imag
+    hint_c, hint_s = cos(q4_hint), sin(q4_hint)
+    pi = math.pi
+    index = 0
+    for shoulder_sign in (1.0, -1.0):
+        r = shoulder_sign * radius
+        # (cx, cy) = Rz(phi) (r, b): the arm plane's angle phi without calling atan2 twice.
+        cphi, sphi = (cx * r + cy * b) * inv_rho2, (cy * r - cx * b) * inv_rho2
+        q1 = geo.s1 * atan2(sphi, cphi)
+        px, pz = r - sx, cz - sz
+        p2 = px * px + pz * pz
+        cos_elbow = (p2 - l2 * l2 - l3 * l3) / (2.0 * l2 * l3)
+        ok = reach_ok & (abs(cos_elbow) <= 1.0 + 1e-12)
+        elbow = acos(clip(cos_elbow, -1.0, 1.0))
+        inv_p2 = 1.0 / maximum(p2, 1e-300)
+        # K = Rz(-phi) H
+        k00, k10, k20 = cphi * h00 + sphi * h10, -sphi * h00 + cphi * h10, h20
+        k02, k12, k22 = cphi * h02 + sphi * h12, -sphi * h02 + cphi * h12, h22
+        for elbow_sign in (-1.0, 1.0):
+            v = wrap(elbow_sign * elbow - geo.beta_diff)
+            cv, sv = cos(v), sin(v)
+            # e = upper arm + e^{iv} forearm has the length of p; u rotates e onto p.
+            ex, ez = ux + cv * fx - sv * fz, uz + sv * fx + cv * fz
+            cu, su = (px * ex + pz * ez) * inv_p2, (pz * ex - px * ez) * inv_p2
+            q2, q3 = -geo.s2 * atan2(su, cu), -geo.s3 * v
+            # Ry(-theta) with theta = s2 q2 + s3 q3 = -(u + v), then W = G Ry(-theta) K.
+            ct, st = cu * cv - su * sv, su * cv + cu * sv
+            m00, m10, m20 = ct * k00 + st * k20, k10, -st * k00 + ct * k20
+            m02, m12, m22 = ct * k02 + st * k22, k12, -st * k02 + ct * k22
+            w00 = g[0][0] * m00 + g[0][1] * m10 + g[0][2] * m20
+            w10 = g[1][0] * m00 + g[1][1] * m10 + g[1][2] * m20
+            w20 = g[2][0] * m00 + g[2][1] * m10 + g[2][2] * m20
+            w02 = g[0][0] * m02 + g[0][1] * m12 + g[0][2] * m22
+            w12 = g[1][0] * m02 + g[1][1] * m12 + g[1][2] * m22
+            w22 = g[2][0] * m02 + g[2][1] * m12 + g[2][2] * m22
+            # W = Rz(q4) Ry(q5) Rz(sigma q6): column 2 is (c4 s5, s4 s5, c5).
+            sin5 = hypot(w02, w12)
+            singular = sin5 < 1e-12
+            q5 = atan2(sin5, w22)
+            inv5 = 1.0 / maximum(sin5, 1e-300)
+            c4, s4 = where(singular, hint_c, w02 * inv5), where(singular, hint_s, w12 * inv5)
+            q4 = where(singular, q4_hint, atan2(w12, w02))
+            # q6 from the residual Ry(-q5) Rz(-q4) W keeps FK(IK) exact near the singularity.
+            q6 = geo.sigma * atan2(-s4 * w00 + c4 * w10, w22 * (c4 * w00 + s4 * w10) - sin5 * w20)
+            yield index, (q1, q2, q3, q4, q5, q6), ok
+            # The flipped wrist: q4 + pi, -q5, q6 + pi.
+            q4f = where(singular, q4_hint, q4 - pi * sign(q4 + 1e-300))
+            q6f = where(singular, q6, q6 - pi * sign(q6 + 1e-300))
+            yield index + 1, (q1, q2, q3, q4f, -q5, q6f), ok
+            index += 2
+
+
+def solve(geo: "OpwGeometry", matrix, q4_hint: float = 0.0) -> list[tuple[int, tuple[float, ...]]]:
+    """All reachable branches for one flange pose (4x4): [(branch index, q wrapped to (-pi, pi])]."""
+    rot = [[float(matrix[i][j]) for j in range(3)] for i in range(3)]
+    pos = [float(matrix[i][3]) for i in range(3)]
+    hint = _Scalar.wrap(float(q4_hint))
+    return [(i, q) for i, q, ok in _solve(geo, rot, pos, hint, _Scalar) if ok]
+
+
+def solve_batch(geo: "OpwGeometry", matrices: np.ndarray, q4_hint=None) -> tuple[np.ndarray, np.ndarray]:
+    """All 8 branches for flange poses (N, 4, 4): joints (N, 8, 6) wrapped to (-pi, pi], valid (N, 8).
+
+    Unreachable entries are NaN. Joint limits are not applied here.
+    At a wrist singularity q4 takes `q4_hint` (N,) or 0 and q6 takes the rest.
+    """
+    mats = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)
+    n = mats.shape[0]
+    hint = np.zeros(n) if q4_hint is None else _wrap(np.broadcast_to(np.asarray(q4_hint, float), (n,)))
+    out = np.empty((8, 6, n))
+    ok = np.zeros((8, n), dtype=bool)
+    # Chunks small enough for the CPU cache: numpy is memory-bound on long temporaries.
+    for start in range(0, n, _CHUNK):
+        part = slice(start, min(start + _CHUNK, n))
+        block = np.ascontiguousarray(mats[part].transpose(1, 2, 0))  # (4, 4, m): rows of contiguous columns
+        for index, q, valid in _solve(geo, block[:3, :3], block[:3, 3], hint[part], _Vector):
+            for j in range(6):
+                out[index, j, part] = q[j]
+            ok[index, part] = valid
+    out = out.transpose(2, 0, 1)
+    out[~ok.T] = np.nan
+    return out, ok.T
+
+
+_CHUNK = 2048
+
+
+def expand_turns(q, lower, upper, tol: float = 1e-10) -> list[tuple[float, ...]]:
+    """Every q + 2 pi k (per axis) inside the limits: the extra turns of axes with range over 360 deg."""
+    options = []
+    two_pi = 2.0 * math.pi
+    for value, lo, hi in zip(q, lower, upper):
+        lo, hi = float(lo), float(hi)
+        k = math.ceil((lo - tol - value) / two_pi)
+        values = []
+        while value + two_pi * k <= hi + tol:
+            values.append(min(max(value + two_pi * k, lo), hi))
+            k += 1
+        if not values:
+            return []
+        options.append(values)
+    if all(len(o) == 1 for o in options):
+        return [tuple(o[0] for o in options)]
+    return list(itertools.product(*options))

@@ -1,0 +1,126 @@
+"""Forward kinematics and the geometric Jacobian of a serial chain from a URDF.
+
+The chain base_link -> tool0 is reduced to a list of (fixed transform, axis, type) per actuated
+joint plus a fixed end transform; fixed joints fold into the transforms. Batched versions take
+joint arrays of shape (N, n) and work without Python loops over N.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from olp.errors import OlpError
+from olp.robot.model import Joint, UrdfModel
+
+
+def axis_rotation(axis: np.ndarray, angle) -> np.ndarray:
+    """Rodrigues: rotation by `angle` (scalar or (N,)) about the unit `axis`; (3,3) or (N,3,3)."""
+    angle = np.asarray(angle, dtype=float)
+    x, y, z = axis
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    s, c = np.sin(angle)[..., None, None], np.cos(angle)[..., None, None]
+    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+
+
+@dataclass(frozen=True)
+class Chain:
+    """Actuated joints from the base link to the flange link."""
+
+    joints: tuple[Joint, ...]
+    fixed: tuple[np.ndarray, ...]  # 4x4 before each actuated joint (accumulates fixed joints)
+    end: np.ndarray  # 4x4 from the last actuated joint's child to the flange
+    base: str
+    flange: str
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+    @property
+    def axes(self) -> list[np.ndarray]:
+        return [j.axis for j in self.joints]
+
+    def fk(self, q) -> np.ndarray:
+        """Flange pose in the base frame as a 4x4 matrix."""
+        return self.fk_frames(q)[1]
+
+    def fk_frames(self, q) -> tuple[list[np.ndarray], np.ndarray]:
+        """Joint frames (each at its joint, before its own motion) and the flange pose."""
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.dof,):
+            raise ValueError(f"expected {self.dof} joint values, got shape {q.shape}")
+        transform = np.eye(4)
+        frames = []
+        for joint, fixed, value in zip(self.joints, self.fixed, q):
+            transform = transform @ fixed
+            frames.append(transform)
+            motion = np.eye(4)
+            if joint.type == "prismatic":
+                motion[:3, 3] = joint.axis * value
+            else:
+                motion[:3, :3] = axis_rotation(joint.axis, value)
+            transform = transform @ motion
+        return frames, transform @ self.end
+
+    def fk_batch(self, q) -> np.ndarray:
+        """Flange poses for joint arrays of shape (N, n): (N, 4, 4)."""
+        q = np.asarray(q, dtype=float)
+        if q.ndim != 2 or q.shape[1] != self.dof:
+            raise ValueError(f"expected shape (N, {self.dof}), got {q.shape}")
+        n = q.shape[0]
+        rot = np.broadcast_to(np.eye(3), (n, 3, 3))
+        pos = np.zeros((n, 3))
+        for i, (joint, fixed) in enumerate(zip(self.joints, self.fixed)):
+            pos = pos + rot @ fixed[:3, 3]
+            rot = rot @ fixed[:3, :3]
+            if joint.type == "prismatic":
+                pos = pos + (rot @ joint.axis) * q[:, i : i + 1]
+            else:
+                rot = rot @ axis_rotation(joint.axis, q[:, i])
+        out = np.zeros((n, 4, 4))
+        out[:, :3, :3] = rot @ self.end[:3, :3]
+        out[:, :3, 3] = pos + rot @ self.end[:3, 3]
+        out[:, 3, 3] = 1.0
+        return out
+
+    def jacobian(self, q) -> np.ndarray:
+        """Geometric Jacobian (6 x n) of the flange in the base frame: rows vx vy vz wx wy wz."""
+        frames, flange = self.fk_frames(q)
+        tip = flange[:3, 3]
+        jac = np.zeros((6, self.dof))
+        for i, (joint, frame) in enumerate(zip(self.joints, frames)):
+            axis = frame[:3, :3] @ joint.axis
+            if joint.type == "prismatic":
+                jac[:3, i] = axis
+            else:
+                jac[:3, i] = np.cross(axis, tip - frame[:3, 3])
+                jac[3:, i] = axis
+        return jac
+
+
+def build_chain(model: UrdfModel, flange: str = "tool0") -> Chain:
+    """The chain from the URDF root to `flange` (tool0, as in the ROS-Industrial descriptions)."""
+    if flange not in model.links:
+        raise OlpError(f"the URDF has no link {flange!r} (the flange frame)", file=model.path,
+                       hint="add a fixed joint to a link named tool0 at the flange, as in ROS-Industrial URDFs")
+    by_child = {j.child: j for j in model.joints.values()}
+    path: list[Joint] = []
+    link = flange
+    while link != model.root:
+        joint = by_child[link]
+        path.append(joint)
+        link = joint.parent
+    path.reverse()
+    joints, fixed = [], []
+    pending = np.eye(4)
+    for joint in path:
+        pending = pending @ joint.origin
+        if joint.actuated:
+            joints.append(joint)
+            fixed.append(pending)
+            pending = np.eye(4)
+    if not joints:
+        raise OlpError(f"no actuated joint between {model.root!r} and {flange!r}", file=model.path)
+    return Chain(tuple(joints), tuple(fixed), pending, model.root, flange)

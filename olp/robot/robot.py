@@ -1,0 +1,289 @@
+"""`Robot`: a URDF chain with its controller data and exact, fast kinematics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from olp.geometry import Pose
+from olp.robot import ik_numeric, ik_opw
+from olp.robot.configuration import (
+    AbbConfData, Branch, ConfigFlags, KukaStatusTurn, encode_flags,
+)
+from olp.robot.kinematics import Chain, build_chain
+from olp.robot.model import ControllerData, UrdfModel
+
+
+@dataclass(frozen=True)
+class IkResult:
+    """All joint solutions of an IK query, nearest first, with their branches; `reason` if none."""
+
+    solutions: tuple[np.ndarray, ...]
+    branches: tuple[Branch, ...]
+    reason: str | None = None
+
+    def __bool__(self) -> bool:
+        return bool(self.solutions)
+
+    def __len__(self) -> int:
+        return len(self.solutions)
+
+    @property
+    def best(self) -> np.ndarray | None:
+        return self.solutions[0] if self.solutions else None
+
+
+@dataclass(frozen=True)
+class SingularityMeasures:
+    """How close a joint vector is to each kind of singularity (0 = singular)."""
+
+    wrist: float  # rad: angle of axis 5 away from aligning axes 4 and 6
+    shoulder: float  # m: distance of the wrist centre from axis 1
+    elbow: float  # rad: how far the elbow is from stretched
+    manipulability: float  # sqrt(det(J J^T)) of the full geometric Jacobian
+
+    def nearest(self, wrist_tol=np.radians(5), shoulder_tol=0.05, elbow_tol=np.radians(5)) -> str | None:
+        for kind, value, tol in (("wrist", self.wrist, wrist_tol), ("shoulder", self.shoulder, shoulder_tol),
+                                 ("elbow", self.elbow, elbow_tol)):
+            if value < tol:
+                return kind
+        return None
+
+
+def _as_matrix(pose) -> np.ndarray:
+    return pose.matrix if isinstance(pose, Pose) else np.asarray(pose, dtype=float)
+
+
+class Robot:
+    """A robot from the library. Joint values are URDF values in rad (for the robots shipped they
+    equal the controller's axis values); poses are tool0 in the robot base frame."""
+
+    def __init__(self, name: str, urdf: UrdfModel, controller: ControllerData, folder: str | None = None):
+        self.name = name
+        self.urdf = urdf
+        self.controller = controller
+        self.folder = folder
+        self.chain: Chain = build_chain(urdf)
+        limits = [j.limits for j in self.chain.joints]
+        self.lower = np.array([lim.lower for lim in limits])
+        self.upper = np.array([lim.upper for lim in limits])
+        self.velocity_limits = np.array([lim.velocity for lim in limits])
+        self.acceleration_limits = np.array(controller.acceleration)
+        self.jerk_limits = np.array(controller.jerk)
+        self.home = np.array(controller.home)
+        try:
+            self.opw: ik_opw.OpwGeometry | None = ik_opw.OpwGeometry.from_chain(self.chain)
+            self.not_opw_reason = None
+        except ik_opw.NotOpw as why:
+            self.opw, self.not_opw_reason = None, str(why)
+
+    @cached_property
+    def _limits_list(self) -> tuple[list[float], list[float]]:
+        return [float(x) for x in self.lower], [float(x) for x in self.upper]
+
+    @cached_property
+    def _forward_at_zero(self) -> np.ndarray:
+        # The direction the arm reaches at q = 0, perpendicular to axis 1: "front" is this side.
+        if self.opw is not None:
+            return np.array([1.0, 0.0, 0.0])
+        frames, centre = self._arm_points(np.zeros(self.dof))
+        axis1 = frames[0][:3, :3] @ self.chain.joints[0].axis
+        axis1 = axis1 / np.linalg.norm(axis1)
+        off = centre - frames[0][:3, 3]
+        off = off - (off @ axis1) * axis1
+        return off / np.linalg.norm(off)
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, {self.dof} axes, {self.solver} IK)"
+
+    # -- structure --------------------------------------------------------------------------
+    @property
+    def dof(self) -> int:
+        return self.chain.dof
+
+    @cached_property
+    def joint_names(self) -> list[str]:
+        return [j.name for j in self.chain.joints]
+
+    @property
+    def axis_names(self) -> list[str]:
+        return list(self.controller.axis_names)
+
+    @property
+    def solver(self) -> str:
+        return "opw" if self.opw is not None else "numeric"
+
+    def within_limits(self, q, margin: float = 0.0) -> bool:
+        q = np.asarray(q, dtype=float)
+        return bool(np.all(q >= self.lower + margin) and np.all(q <= self.upper - margin))
+
+    def to_controller_deg(self, q) -> np.ndarray:
+        """The axis values the controller displays, in degrees."""
+        sign, offset = np.array(self.controller.axis_sign), np.array(self.controller.axis_offset)
+        return np.degrees(sign * np.asarray(q, dtype=float) + offset)
+
+    def from_controller_deg(self, axes_deg) -> np.ndarray:
+        sign, offset = np.array(self.controller.axis_sign), np.array(self.controller.axis_offset)
+        return (np.radians(np.asarray(axes_deg, dtype=float)) - offset) / sign
+
+    # -- forward kinematics -----------------------------------------------------------------
+    def fk(self, q) -> Pose:
+        return Pose.from_matrix(self.chain.fk(q))
+
+    def fk_matrix(self, q) -> np.ndarray:
+        return self.chain.fk(q)
+
+    def fk_batch(self, q) -> np.ndarray:
+        return self.chain.fk_batch(q)
+
+    def jacobian(self, q) -> np.ndarray:
+        return self.chain.jacobian(q)
+
+    # -- configuration ------------------------------------------------------------------------
+    def _arm_points(self, q):
+        frames, flange = self.chain.fk_frames(q)
+        if self.opw is not None:
+            centre = flange[:3, :3] @ self.opw.wrist_in_flange + flange[:3, 3]
+        else:  # no spherical wrist: the origin of joint 5 stands in for the wrist centre
+            centre = frames[4][:3, 3] if self.dof >= 5 else flange[:3, 3]
+        return frames, centre
+
+    def branch(self, q) -> Branch:
+        """The solution family of q (for OPW arms: the vendors' definitions, A3 relative to stretched)."""
+        q = np.asarray(q, dtype=float)
+        frames, centre = self._arm_points(q)
+        axis1 = frames[0][:3, :3] @ self.chain.joints[0].axis
+        forward = axis_rotation_vec(axis1, q[0], self._forward_at_zero)
+        back = float(forward @ (centre - frames[0][:3, 3])) < 0.0
+        wrist_flip = self.to_controller_deg(q)[4] < 0.0 if self.dof >= 5 else False
+        if self.opw is not None:
+            v = -self.opw.s3 * q[2]
+            up = ik_opw._wrap(v - self.opw.elbow_stretched) < 0.0
+        else:
+            shoulder, elbow = frames[1][:3, 3], frames[2][:3, 3]
+            side = np.cross(axis1 / np.linalg.norm(axis1), forward * (-1.0 if back else 1.0))
+            up = float(np.cross(centre - shoulder, elbow - shoulder) @ side) < 0.0
+        return Branch("back" if back else "front", "up" if up else "down", "flip" if wrist_flip else "noflip")
+
+    def config_flags(self, q) -> ConfigFlags:
+        """Branch plus KUKA S/T and ABB cf1/cf4/cf6/cfx of a joint vector."""
+        return encode_flags(self.branch(q), self.to_controller_deg(q))
+
+    def _matches(self, q, want) -> bool:
+        if want is None:
+            return True
+        if isinstance(want, Branch):
+            return self.branch(q) == want
+        flags = self.config_flags(q)
+        if isinstance(want, KukaStatusTurn):
+            return flags.kuka.s & 7 == want.s & 7 and flags.kuka.t & 63 == want.t & 63
+        if isinstance(want, AbbConfData):
+            return flags.abb == want
+        raise TypeError(f"cannot match a configuration of type {type(want).__name__}")
+
+    # -- inverse kinematics -------------------------------------------------------------------
+    def ik(self, pose, near=None, branch=None, flags=None, within_limits: bool = True,
+           seeds=None) -> IkResult:
+        """All solutions for a tool0 pose (Pose or 4x4 in the base frame), nearest to `near` first.
+
+        branch: keep only solutions of this Branch; flags: a KukaStatusTurn or AbbConfData to match.
+        OPW arms get every branch and every extra turn within the limits; other arms get what the
+        numeric solver finds from `near`, the home position and `seeds`.
+        """
+        target = _as_matrix(pose)
+        near = self.home if near is None else np.asarray(near, dtype=float)
+        if self.opw is not None:
+            candidates = self._ik_opw(target, near, within_limits)
+        else:
+            candidates = [(q, self.branch(q)) for q in self._ik_numeric(target, near, seeds)]
+        found = [(q, b) for q, b in candidates
+                 if (branch is None or b == branch) and (flags is None or self._matches(q, flags))]
+        if not found:
+            if not candidates:
+                reason = "no solution: the pose is out of reach" if self.opw is not None or not within_limits \
+                    else "no solution found: the pose is out of reach or the solver did not converge"
+                if self.opw is not None and within_limits and self._ik_opw(target, near, False):
+                    reason = "no solution within the joint limits"
+            else:
+                reason = "no solution with the requested configuration"
+            return IkResult((), (), reason)
+        ref = [float(x) for x in near]
+        found.sort(key=lambda item: sum((a - b) ** 2 for a, b in zip(item[0], ref)))
+        return IkResult(tuple(np.asarray(q, dtype=float) for q, _ in found), tuple(b for _, b in found))
+
+    def _ik_opw(self, target, near, within_limits) -> list[tuple[np.ndarray, Branch]]:
+        out = []
+        flip_sign = self.controller.axis_sign[4]
+        lower, upper = self._limits_list
+        for index, q in ik_opw.solve(self.opw, target, q4_hint=near[3]):
+            shoulder, elbow, wrist = ik_opw.BRANCH_SIGNS[index]
+            flip = (flip_sign * q[4] + self.controller.axis_offset[4]) < 0.0
+            branch = _BRANCHES[(shoulder > 0, elbow < 0, flip)]
+            if within_limits:
+                out.extend((turned, branch) for turned in ik_opw.expand_turns(q, lower, upper))
+            else:
+                out.append((q, branch))
+        return _unique(out)
+
+    def _ik_numeric(self, target, near, seeds) -> list[np.ndarray]:
+        starts = [near, self.home] + ([] if seeds is None else [np.asarray(s, float) for s in seeds])
+        out = []
+        for start in starts:
+            result = ik_numeric.solve_dls(self.chain, target, start, self.lower, self.upper)
+            if result.converged:
+                out.append(result.q)
+        return [q for q, _ in _unique([(q, None) for q in out])]
+
+    def ik_batch(self, poses) -> tuple[np.ndarray, np.ndarray]:
+        """OPW arms only: the 8 branches for (N, 4, 4) poses, wrapped to (-pi, pi], and a validity mask
+        (reachable and inside the joint limits up to whole turns)."""
+        if self.opw is None:
+            raise ValueError(f"{self.name} has no closed-form IK ({self.not_opw_reason}); use ik()")
+        q, ok = ik_opw.solve_batch(self.opw, poses)
+        turns_ok = (self.upper - self.lower >= 2 * np.pi) | (
+            ((q >= self.lower) & (q <= self.upper))
+            | ((q + 2 * np.pi >= self.lower) & (q + 2 * np.pi <= self.upper))
+            | ((q - 2 * np.pi >= self.lower) & (q - 2 * np.pi <= self.upper)))
+        return q, ok & np.all(turns_ok, axis=-1)
+
+    # -- singularities -------------------------------------------------------------------------
+    def singularity(self, q) -> SingularityMeasures:
+        q = np.asarray(q, dtype=float)
+        frames, centre = self._arm_points(q)
+        dirs = [f[:3, :3] @ j.axis for f, j in zip(frames, self.chain.joints)]
+        wrist = float(np.arccos(np.clip(abs(dirs[3] @ dirs[5]), 0.0, 1.0))) if self.dof >= 6 else np.inf
+        d1 = dirs[0] / np.linalg.norm(dirs[0])
+        off = centre - frames[0][:3, 3]
+        shoulder = float(np.linalg.norm(off - (off @ d1) * d1))
+        if self.opw is not None:
+            elbow = abs(float(ik_opw._wrap(-self.opw.s3 * q[2] - self.opw.elbow_stretched)))
+            elbow = min(elbow, np.pi - elbow)
+        else:
+            upper_arm = frames[2][:3, 3] - frames[1][:3, 3]
+            forearm = centre - frames[2][:3, 3]
+            cos = upper_arm @ forearm / (np.linalg.norm(upper_arm) * np.linalg.norm(forearm))
+            elbow = float(np.arccos(np.clip(abs(cos), 0.0, 1.0)))
+        jac = self.jacobian(q)
+        manipulability = float(np.sqrt(max(np.linalg.det(jac @ jac.T), 0.0)))
+        return SingularityMeasures(wrist, shoulder, elbow, manipulability)
+
+
+def axis_rotation_vec(axis, angle, vector) -> np.ndarray:
+    from olp.robot.kinematics import axis_rotation
+
+    return axis_rotation(axis / np.linalg.norm(axis), angle) @ vector
+
+
+def _unique(solutions) -> list:
+    """Drop duplicates (e.g. both wrist roots at a wrist singularity); items are (q, branch)."""
+    seen: dict = {}
+    for item in solutions:
+        seen.setdefault(tuple(round(float(x), 8) for x in item[0]), item)
+    return list(seen.values())
+
+
+_BRANCHES = {(front, up, flip): Branch("front" if front else "back", "up" if up else "down",
+                                       "flip" if flip else "noflip")
+             for front in (True, False) for up in (True, False) for flip in (True, False)}
