@@ -14,6 +14,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("demo", "run the headless demo on the bundled robots and cells"),
     "robots": ("robots", "list the robots in the library"),
     "robot": ("robot_info", "show a robot's data, FK/IK and configuration flags at a pose"),
+    "show": ("show", "print a summary of a cell and, optionally, one of its programs"),
 }
 
 

@@ -1,0 +1,81 @@
+"""Show a robot's data and, at a joint position (default: home), its flange pose, configuration
+flags (KUKA S/T, ABB cf), every IK solution of that pose and how close it is to a singularity."""
+
+from __future__ import annotations
+
+from olp.errors import OlpError
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("name", help="robot name (see `olp robots`) or folder holding robot.urdf")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--axes", nargs="+", type=float, metavar="DEG",
+                       help="axis values as the controller displays them, in degrees")
+    where.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "A", "B", "C"),
+                       help="flange pose in the robot base: mm and KUKA A/B/C degrees")
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from olp.geometry import Pose
+    from olp.robot.library import load_robot
+
+    robot = load_robot(args.name)
+    c = robot.controller
+    print(f"{c.display_name}  [{robot.name}]  {c.vendor}, {c.controller} ({c.language})")
+    print(f"  URDF: {robot.urdf.path}")
+    print(f"  IK: {robot.solver}" + (f" (no closed form: {robot.not_opw_reason})" if robot.not_opw_reason else
+                                     " (closed form, all branches)"))
+    wa, wj = max(map(len, robot.axis_names + ["axis"])), max(map(len, robot.joint_names + ["joint"]))
+    print(f"  {'axis':<{wa}}  {'joint':<{wj}}  min deg   max deg   vel deg/s   acc deg/s2   jerk deg/s3")
+    for i, name in enumerate(robot.axis_names):
+        lo, hi = np.degrees([robot.lower[i], robot.upper[i]])
+        print(f"  {name:<{wa}}  {robot.joint_names[i]:<{wj}} {lo:8.1f}  {hi:8.1f}  {np.degrees(robot.velocity_limits[i]):10.1f}"
+              f"  {np.degrees(robot.acceleration_limits[i]):11.1f}  {np.degrees(robot.jerk_limits[i]):12.1f}")
+    if args.pose:
+        pose = Pose.from_kuka_abc(*args.pose)
+        near = robot.home
+    else:
+        q = robot.home if args.axes is None else robot.from_controller_deg(_check_count(args.axes, robot))
+        if not robot.within_limits(q, -1e-9):
+            raise OlpError("the axis values are outside the joint limits", hint="see the table above")
+        pose, near = robot.fk(q), q
+        _print_state(robot, q, "position" if args.axes is not None else "home")
+    x, y, z, a, b, cc = (v + 0.0 for v in np.round(pose.to_kuka_abc(), 9))  # no "-0.000"
+    quat = np.round(pose.to_abb()[1], 12) + 0.0
+    print(f"  flange (tool0) in base: X {x:.3f} Y {y:.3f} Z {z:.3f} mm, A {a:.3f} B {b:.3f} C {cc:.3f} deg")
+    print(f"                          quaternion [{', '.join(f'{v:.6f}' for v in quat)}]")
+    result = robot.ik(pose, near=near)
+    if not result:
+        print(f"  IK: {result.reason}")
+        return 0
+    count = f"{len(result)} solution{'s' if len(result) != 1 else ''}"
+    print(f"  IK: {count} within the joint limits (nearest first)"
+          + (":" if robot.opw is not None else ", found by the numeric solver from this position and home:"))
+    for q, branch in zip(result.solutions, result.branches):
+        flags = robot.config_flags(q)
+        axes = " ".join(f"{v + 0.0:8.3f}" for v in np.round(robot.to_controller_deg(q), 9))
+        err = max(pose.distance(robot.fk(q)))
+        print(f"    [{axes}] deg  {branch.shoulder}/{branch.elbow}/{branch.wrist}  {flags.kuka}  cf {flags.abb}"
+              f"  (FK error {err:.1e})")
+    return 0
+
+
+def _check_count(values, robot):
+    if len(values) != robot.dof:
+        raise OlpError(f"{robot.name} has {robot.dof} axes, got {len(values)} values")
+    return values
+
+
+def _print_state(robot, q, label):
+    import numpy as np
+
+    flags = robot.config_flags(q)
+    s = robot.singularity(q)
+    axes = ", ".join(f"{n} {v:.3f}" for n, v in zip(robot.axis_names, robot.to_controller_deg(q)))
+    print(f"  {label}: {axes} deg")
+    print(f"  configuration: {flags.branch.shoulder}/{flags.branch.elbow}/{flags.branch.wrist};"
+          f" KUKA {flags.kuka}; ABB cf {flags.abb}")
+    print(f"  singularity distance: wrist {np.degrees(s.wrist):.1f} deg, shoulder {s.shoulder * 1000:.1f} mm,"
+          f" elbow {np.degrees(s.elbow):.1f} deg; manipulability {s.manipulability:.4f}")

@@ -1,0 +1,65 @@
+"""Geometry: rotations, poses and circles. Pure numpy, SI units (m, rad).
+
+Conventions are stated in `olp.geometry.rotations`; in short: active rotations,
+RPY = KUKA ABC = Rz Ry Rx, Euler z-y'-z'', quaternions (w, x, y, z) with w >= 0.
+"""
+
+from olp.geometry.circle import Circle, CollinearPointsError, circle_through_points
+from olp.geometry.pose import Pose, matrices_to_poses, poses_to_matrices
+from olp.geometry.rotations import (
+    abc_to_matrix,
+    angle_wrap,
+    axis_angle_to_matrix,
+    matrix_to_abc,
+    matrix_to_axis_angle,
+    matrix_to_quat,
+    matrix_to_rotvec,
+    matrix_to_rpy,
+    matrix_to_zyz,
+    nearest_rotation,
+    quat_angle,
+    quat_canonical,
+    quat_conjugate,
+    quat_multiply,
+    quat_normalize,
+    quat_slerp,
+    quat_to_matrix,
+    rot_x,
+    rot_y,
+    rot_z,
+    rotvec_to_matrix,
+    rpy_to_matrix,
+    zyz_to_matrix,
+)
+
+__all__ = [
+    "Circle",
+    "CollinearPointsError",
+    "circle_through_points",
+    "Pose",
+    "poses_to_matrices",
+    "matrices_to_poses",
+    "abc_to_matrix",
+    "angle_wrap",
+    "axis_angle_to_matrix",
+    "matrix_to_abc",
+    "matrix_to_axis_angle",
+    "matrix_to_quat",
+    "matrix_to_rotvec",
+    "matrix_to_rpy",
+    "matrix_to_zyz",
+    "nearest_rotation",
+    "quat_angle",
+    "quat_canonical",
+    "quat_conjugate",
+    "quat_multiply",
+    "quat_normalize",
+    "quat_slerp",
+    "quat_to_matrix",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "rotvec_to_matrix",
+    "rpy_to_matrix",
+    "zyz_to_matrix",
+]
