@@ -1,0 +1,88 @@
+"""IK benchmark: closed-form all-branch IK against PyBullet's numeric IK, measured in one run.
+
+Prints, per OPW robot: the time for all branches of one pose (olp.robot.ik_opw.solve, the 8 branches;
+and Robot.ik, which adds every extra turn within the limits, sorting and branch labels), PyBullet's
+calculateInverseKinematics (one numeric answer, default 20 iterations) on the same robot and poses,
+and the vectorised batch throughput for 100,000 poses on one core. Goals: one pose's branches faster
+than PyBullet's single answer; batch >= 1,000,000 poses/s.
+
+    .venv/bin/python bench/ik.py [--robot NAME] [--poses N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core, as the goal says
+
+import numpy as np  # noqa: E402
+
+from olp.geometry import matrices_to_poses  # noqa: E402
+from olp.robot import ik_opw  # noqa: E402
+from olp.robot.library import load_robot  # noqa: E402
+
+
+def best_time(fn, items, repeat=5) -> float:
+    """Best mean time per item over `repeat` passes (the least disturbed pass)."""
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for item in items:
+            fn(item)
+        best = min(best, (time.perf_counter() - start) / len(items))
+    return best
+
+
+def pybullet_setup(robot):
+    from olp.sim.quiet import import_pybullet, native_output_silenced
+
+    p = import_pybullet()
+    with native_output_silenced():
+        client = p.connect(p.DIRECT)
+        body = p.loadURDF(robot.urdf.path, useFixedBase=True, physicsClientId=client)
+    names = [p.getJointInfo(body, i, physicsClientId=client)[12].decode() for i in
+             range(p.getNumJoints(body, physicsClientId=client))]
+    return p, client, body, names.index(robot.chain.flange)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", action="append", help="robot name (default: every OPW robot)")
+    parser.add_argument("--poses", type=int, default=100_000, help="batch size")
+    args = parser.parse_args()
+    names = args.robot or ["kuka_kr6_r900_sixx", "kuka_kr16_2", "abb_irb120", "abb_irb2600"]
+    rng = np.random.default_rng(0)
+    print(f"{'robot':<20} {'8 branches':>11} {'Robot.ik':>10} {'PyBullet':>10} {'ratio':>7} "
+          f"{'batch poses/s':>14} {'goal':>6}")
+    for name in names:
+        robot = load_robot(name)
+        qs = rng.uniform(robot.lower, robot.upper, (400, robot.dof))
+        mats = robot.fk_batch(qs)
+        lists = [m.tolist() for m in mats]
+        t_branches = best_time(lambda m: ik_opw.solve(robot.opw, m), lists)
+        t_robot = best_time(lambda m: robot.ik(m), mats, repeat=3)
+        p, client, body, flange = pybullet_setup(robot)
+        targets = []
+        for pose in matrices_to_poses(mats):
+            w, x, y, z = pose.quaternion
+            targets.append((pose.position, (x, y, z, w)))  # PyBullet wants x, y, z, w
+        t_pybullet = best_time(lambda t: p.calculateInverseKinematics(
+            body, flange, t[0], t[1], physicsClientId=client), targets)
+        p.disconnect(client)
+        batch = robot.fk_batch(rng.uniform(robot.lower, robot.upper, (args.poses, robot.dof)))
+        ik_opw.solve_batch(robot.opw, batch[:1000])  # warm-up
+        runs = []
+        for _ in range(3):
+            start = time.perf_counter()
+            ik_opw.solve_batch(robot.opw, batch)
+            runs.append(time.perf_counter() - start)
+        rate = args.poses / min(runs)
+        print(f"{name:<20} {t_branches * 1e6:8.1f} us {t_robot * 1e6:7.1f} us {t_pybullet * 1e6:7.1f} us "
+              f"{t_pybullet / t_branches:6.2f}x {rate:14,.0f} {'ok' if rate >= 1e6 and t_branches < t_pybullet else 'MISS':>6}")
+    print("ratio = PyBullet time / olp all-branch time (>1: olp faster); batch on one core, all 8 branches per pose")
+
+
+if __name__ == "__main__":
+    main()

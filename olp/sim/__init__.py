@@ -1,0 +1,1 @@
+"""Simulation and checks in PyBullet (DIRECT mode, one client per world)."""

@@ -1,0 +1,34 @@
+"""Silence PyBullet's C-level prints (it writes warnings straight to file descriptor 1)."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+
+
+@contextlib.contextmanager
+def native_output_silenced():
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no real stdout (e.g. some test runners): nothing to silence
+        yield
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
+def import_pybullet():
+    """pybullet prints its build time on import; keep stdout clean for reports and CSV output."""
+    with native_output_silenced():
+        import pybullet
+
+    return pybullet
