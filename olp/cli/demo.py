@@ -28,12 +28,13 @@ def run(args) -> int:
         worst = max([worst] + errors)
         if not args.quiet:
             flags = robot.config_flags(q)
-            x, y, z, a, b, c = pose.to_kuka_abc()
+            x, y, z, a, b, c = (v + 0.0 for v in np.round(pose.to_kuka_abc(), 6))  # no "-0.0"
             print(f"{robot.controller.display_name}")
             print(f"  home {', '.join(f'{n} {v:g}' for n, v in zip(robot.axis_names, np.round(robot.to_controller_deg(q), 6)))} deg")
             print(f"  flange X {x:.1f} Y {y:.1f} Z {z:.1f} mm, A {a:.1f} B {b:.1f} C {c:.1f} deg;"
                   f" KUKA {flags.kuka}; ABB cf {flags.abb}")
-            print(f"  IK ({robot.solver}): {len(result)} solutions in {elapsed * 1e3:.2f} ms, home found: "
+            count = f"{len(result)} solution{'s' if len(result) != 1 else ''}"
+            print(f"  IK ({robot.solver}): {count} in {elapsed * 1e3:.2f} ms, home found: "
                   f"{'yes' if found else 'NO'}, worst FK error {max(errors, default=0):.1e}")
     print(f"demo: {len(names)} robots, worst IK round-trip error {worst:.1e} (m or rad)")
     return 0
