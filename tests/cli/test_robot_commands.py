@@ -1,0 +1,55 @@
+"""`olp robots`, `olp robot` and `olp demo` through the real entry point."""
+
+from __future__ import annotations
+
+import shutil
+
+from olp.cli import main
+from tests.robot.test_urdf_errors import GOOD
+
+
+def test_robots_lists_the_library(capsys):
+    assert main(["robots"]) == 0
+    out = capsys.readouterr().out
+    for name in ("kuka_kr6_r900_sixx", "kuka_kr16_2", "abb_irb120", "abb_irb2600", "ur5e"):
+        assert name in out
+    assert "KRL" in out and "RAPID" in out
+
+
+def test_a_dropped_in_folder_appears_in_the_list(tmp_path, monkeypatch, capsys):
+    folder = tmp_path / "my_arm"
+    folder.mkdir()
+    (folder / "robot.urdf").write_text(GOOD)
+    monkeypatch.setenv("OLP_ROBOT_PATH", str(tmp_path))
+    assert main(["robots"]) == 0
+    assert "my_arm" in capsys.readouterr().out
+
+
+def test_robot_shows_home_flags_and_all_solutions(capsys):
+    assert main(["robot", "kuka_kr6_r900_sixx", "--axes", "10", "-80", "100", "20", "30", "40"]) == 0
+    out = capsys.readouterr().out
+    assert "S 2 ('B010'), T 2 ('B000010')" in out
+    assert "front/up/noflip" in out and "back/" in out
+    assert "X " in out and "mm" in out
+
+
+def test_robot_pose_out_of_reach(capsys):
+    assert main(["robot", "abb_irb120", "--pose", "3000", "0", "500", "0", "90", "0"]) == 0
+    assert "out of reach" in capsys.readouterr().out
+
+
+def test_robot_axes_outside_limits_exit_2(capsys):
+    assert main(["robot", "abb_irb120", "--axes", "0", "0", "0", "0", "170", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "outside the joint limits" in err and "Traceback" not in err
+
+
+def test_unknown_robot_exit_2(capsys):
+    assert main(["robot", "kuka_kr5"]) == 2
+    assert "known robots" in capsys.readouterr().err
+
+
+def test_demo_runs(capsys):
+    assert main(["demo"]) == 0
+    out = capsys.readouterr().out
+    assert "demo: 5 robots" in out and "NO" not in out
