@@ -2,7 +2,7 @@
 
 Prints, per OPW robot: the time for all branches of one pose (olp.robot.ik_opw.solve, the 8 branches;
 and Robot.ik, which adds every extra turn within the limits, sorting and branch labels), PyBullet's
-calculateInverseKinematics (one numeric answer, default 20 iterations) on the same robot and poses,
+calculateInverseKinematics (one numeric answer; default 20 iterations, and at 1e-9) on the same poses,
 and the vectorised batch throughput for 100,000 poses on one core. Goals: one pose's branches faster
 than PyBullet's single answer; batch >= 1,000,000 poses/s.
 
@@ -55,7 +55,7 @@ def main() -> None:
     names = args.robot or ["kuka_kr6_r900_sixx", "kuka_kr16_2", "abb_irb120", "abb_irb2600"]
     rng = np.random.default_rng(0)
     print(f"{'robot':<20} {'8 branches':>11} {'Robot.ik':>10} {'PyBullet':>10} {'ratio':>7} "
-          f"{'batch poses/s':>14} {'goal':>6}")
+          f"{'PyB 1e-9':>10} {'ratio':>7} {'batch poses/s':>14} {'goal':>6}")
     for name in names:
         robot = load_robot(name)
         qs = rng.uniform(robot.lower, robot.upper, (400, robot.dof))
@@ -70,6 +70,10 @@ def main() -> None:
             targets.append((pose.position, (x, y, z, w)))  # PyBullet wants x, y, z, w
         t_pybullet = best_time(lambda t: p.calculateInverseKinematics(
             body, flange, t[0], t[1], physicsClientId=client), targets)
+        # PyBullet's default stops after 20 iterations, far from exact; this is the same at 1e-9.
+        t_exact = best_time(lambda t: p.calculateInverseKinematics(
+            body, flange, t[0], t[1], maxNumIterations=200, residualThreshold=1e-9,
+            physicsClientId=client), targets[:100], repeat=3)
         p.disconnect(client)
         batch = robot.fk_batch(rng.uniform(robot.lower, robot.upper, (args.poses, robot.dof)))
         ik_opw.solve_batch(robot.opw, batch[:1000])  # warm-up
@@ -80,8 +84,10 @@ def main() -> None:
             runs.append(time.perf_counter() - start)
         rate = args.poses / min(runs)
         print(f"{name:<20} {t_branches * 1e6:8.1f} us {t_robot * 1e6:7.1f} us {t_pybullet * 1e6:7.1f} us "
-              f"{t_pybullet / t_branches:6.2f}x {rate:14,.0f} {'ok' if rate >= 1e6 and t_branches < t_pybullet else 'MISS':>6}")
-    print("ratio = PyBullet time / olp all-branch time (>1: olp faster); batch on one core, all 8 branches per pose")
+              f"{t_pybullet / t_branches:6.2f}x {t_exact * 1e6:7.1f} us {t_exact / t_branches:6.2f}x {rate:14,.0f} {'ok' if rate >= 1e6 and t_branches < t_pybullet else 'MISS':>6}")
+    print("8 branches: olp.robot.ik_opw.solve, exact to ~1e-15; Robot.ik adds extra turns, sorting, branch labels")
+    print("ratio = PyBullet time / olp all-branch time (>1: olp faster). PyBullet: one numeric answer, default")
+    print("settings (20 iterations) and at residualThreshold=1e-9. Batch: one core, all 8 branches per pose")
 
 
 if __name__ == "__main__":

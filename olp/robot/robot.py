@@ -213,19 +213,20 @@ class Robot:
         found.sort(key=lambda item: sum((a - b) ** 2 for a, b in zip(item[0], ref)))
         return IkResult(tuple(np.asarray(q, dtype=float) for q, _ in found), tuple(b for _, b in found))
 
-    def _ik_opw(self, target, near, within_limits) -> list[tuple[np.ndarray, Branch]]:
-        out = []
-        flip_sign = self.controller.axis_sign[4]
-        lower, upper = self._limits_list
+    def _ik_opw(self, target, near, within_limits) -> list[tuple[tuple[float, ...], Branch]]:
+        flip_sign, flip_offset = self.controller.axis_sign[4], self.controller.axis_offset[4]
+        base = []
         for index, q in ik_opw.solve(self.opw, target, q4_hint=near[3]):
-            shoulder, elbow, wrist = ik_opw.BRANCH_SIGNS[index]
-            flip = (flip_sign * q[4] + self.controller.axis_offset[4]) < 0.0
-            branch = _BRANCHES[(shoulder > 0, elbow < 0, flip)]
-            if within_limits:
-                out.extend((turned, branch) for turned in ik_opw.expand_turns(q, lower, upper))
-            else:
-                out.append((q, branch))
-        return _unique(out)
+            shoulder, elbow, _ = ik_opw.BRANCH_SIGNS[index]
+            flip = (flip_sign * q[4] + flip_offset) < 0.0
+            base.append((q, _BRANCHES[(shoulder > 0, elbow < 0, flip)]))
+        # Duplicates only arise among the base solutions (both wrist roots at a wrist singularity);
+        # distinct base solutions stay distinct under whole turns.
+        base = _unique(base)
+        if not within_limits:
+            return base
+        lower, upper = self._limits_list
+        return [(turned, branch) for q, branch in base for turned in ik_opw.expand_turns(q, lower, upper)]
 
     def _ik_numeric(self, target, near, seeds) -> list[np.ndarray]:
         starts = [near, self.home] + ([] if seeds is None else [np.asarray(s, float) for s in seeds])
