@@ -3,8 +3,17 @@
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import os
 import sys
+
+
+def _flush_c_stdio() -> None:
+    # C-level printf output sits in libc's buffer; flush it while fd 1 still points at /dev/null.
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):
+        pass
 
 
 @contextlib.contextmanager
@@ -21,6 +30,7 @@ def native_output_silenced():
         yield
     finally:
         sys.stdout.flush()
+        _flush_c_stdio()
         os.dup2(saved, 1)
         os.close(saved)
         os.close(devnull)
