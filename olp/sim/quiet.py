@@ -36,9 +36,25 @@ def native_output_silenced():
         os.close(devnull)
 
 
+_exit_guard_installed = False
+
+
+def _silence_stdout_at_exit() -> None:
+    # pybullet's own (statically linked) stdio buffer holds its start-up banner and flushes it when
+    # the process exits, after our redirection has ended: point fd 1 at /dev/null for that moment.
+    sys.stdout.flush()
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+
+
 def import_pybullet():
     """pybullet prints its build time on import; keep stdout clean for reports and CSV output."""
+    global _exit_guard_installed
     with native_output_silenced():
         import pybullet
+    if not _exit_guard_installed and not os.isatty(1):
+        import atexit
 
+        atexit.register(_silence_stdout_at_exit)
+        _exit_guard_installed = True
     return pybullet
