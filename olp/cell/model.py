@@ -1,0 +1,371 @@
+"""The work cell as data: robots placed in the world, tools, frames, parts, fixtures, signals.
+
+Frozen values, SI units (m, kg), no file access: `olp.cell.io` reads and writes them. A Cell
+checks its own consistency when built (unique names, known frames, no frame cycles) and raises
+`ModelError`, whose `where` tells a loader which element to point at.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from olp.cell.shapes import Mesh, Shape
+from olp.geometry import Pose
+
+WORLD = "world"  # the root frame; every cell has it
+FLANGE = "tool0"  # the robot's flange used as a tool: TCP = flange, no geometry
+RESERVED_NAMES = (WORLD, FLANGE)
+NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
+MAX_OFFSET = 50.0  # m from the world origin; larger means a unit slip (mm typed as m)
+MAX_TOOL_OFFSET = 5.0  # m from the flange
+MAX_TOOL_MASS = 1000.0  # kg
+MAX_NUMBER = 999  # controller tool/base numbers and signal numbers are small integers
+COLOUR_PATTERN = re.compile(r"#[0-9a-f]{6}([0-9a-f]{2})?")
+
+
+class ModelError(ValueError):
+    """An inconsistent cell or program. `where` = (collection, index or name, attribute or None)."""
+
+    def __init__(self, message: str, *, where: tuple = (), hint: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.where = where
+        self.hint = hint
+
+
+def check_name(name: str, what: str) -> str:
+    if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
+        raise ValueError(
+            f"{what} name {name!r} is not a valid name: use letters, digits and _, "
+            "starting with a letter or _, at most 64 characters"
+        )
+    return name
+
+
+def check_text(text: str, what: str) -> str:
+    """Text that an XML file can hold unchanged (no control characters, no carriage returns)."""
+    if not isinstance(text, str):
+        raise TypeError(f"{what} must be a string, not {type(text).__name__}")
+    for ch in text:
+        code = ord(ch)
+        if (code < 0x20 and ch not in "\t\n") or 0xD800 <= code <= 0xDFFF or code in (0xFFFE, 0xFFFF):
+            raise ValueError(f"{what} contains the control character {ch!r}")
+    return text
+
+
+def check_offset(pose: Pose, limit: float, what: str) -> Pose:
+    if not isinstance(pose, Pose):
+        raise TypeError(f"{what} must be a Pose, not {type(pose).__name__}")
+    distance = math.dist(pose.position, (0.0, 0.0, 0.0))
+    if distance > limit:
+        raise ValueError(
+            f"{what} is {distance:g} m away, more than {limit:g} m: is the unit right (mm)?"
+        )
+    return pose
+
+
+def _check_number(number: int | None, what: str) -> None:
+    if number is not None and not (isinstance(number, int) and 0 <= number <= MAX_NUMBER):
+        raise ValueError(f"{what} number must be an integer 0..{MAX_NUMBER}, not {number!r}")
+
+
+def _check_colour(colour: str) -> str:
+    colour = colour.lower()
+    if not COLOUR_PATTERN.fullmatch(colour):
+        raise ValueError(f"colour {colour!r} is not #rrggbb or #rrggbbaa")
+    return colour
+
+
+def colour_rgba(colour: str) -> tuple[float, float, float, float]:
+    """'#rrggbb[aa]' -> (r, g, b, a) in 0..1."""
+    digits = colour[1:] + ("ff" if len(colour) == 7 else "")
+    return tuple(int(digits[i : i + 2], 16) / 255.0 for i in range(0, 8, 2))
+
+
+@dataclass(frozen=True)
+class RobotPlacement:
+    """A robot from the library (`model` = folder name in robots/) with its base pose in world."""
+
+    name: str
+    model: str
+    base: Pose = Pose()
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "robot")
+        if not self.model:
+            raise ValueError("robot model is empty")
+        check_offset(self.base, MAX_OFFSET, f"robot {self.name!r} base")
+
+
+@dataclass(frozen=True)
+class Tool:
+    """A tool on the flange: TCP and centre of gravity relative to the flange frame tool0."""
+
+    name: str
+    tcp: Pose = Pose()
+    mass: float = 0.0  # kg
+    cog: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, flange frame
+    shape: Shape | None = None  # in the flange frame
+    colour: str = "#b0b0b0"
+    number: int | None = None  # controller tool number (KUKA TOOL_DATA[n], ABB tooldata)
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "tool")
+        check_offset(self.tcp, MAX_TOOL_OFFSET, f"tool {self.name!r} TCP")
+        if not (math.isfinite(self.mass) and 0.0 <= self.mass <= MAX_TOOL_MASS):
+            raise ValueError(f"tool {self.name!r} mass must be 0..{MAX_TOOL_MASS:g} kg")
+        cog = tuple(float(v) for v in self.cog)
+        if len(cog) != 3 or not all(math.isfinite(v) for v in cog):
+            raise ValueError(f"tool {self.name!r} centre of gravity needs 3 finite values")
+        if math.dist(cog, (0.0, 0.0, 0.0)) > MAX_TOOL_OFFSET:
+            raise ValueError(f"tool {self.name!r} centre of gravity is more than 5 m away")
+        object.__setattr__(self, "cog", cog)
+        object.__setattr__(self, "colour", _check_colour(self.colour))
+        _check_number(self.number, "tool")
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A named frame (base / work object), its pose relative to `parent` (another frame)."""
+
+    name: str
+    pose: Pose = Pose()
+    parent: str = WORLD
+    number: int | None = None  # controller base number (KUKA BASE_DATA[n], ABB wobj)
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "frame")
+        check_offset(self.pose, MAX_OFFSET, f"frame {self.name!r}")
+        _check_number(self.number, "frame")
+
+
+@dataclass(frozen=True)
+class Part:
+    """A body in the cell: a movable `part` (can be gripped) or a static `fixture`."""
+
+    name: str
+    shape: Shape
+    pose: Pose = Pose()  # in `frame`
+    frame: str = WORLD
+    colour: str = "#a0a0a0"
+    kind: Literal["part", "fixture"] = "part"
+
+    def __post_init__(self) -> None:
+        check_name(self.name, self.kind)
+        if self.kind not in ("part", "fixture"):
+            raise ValueError(f"kind must be 'part' or 'fixture', not {self.kind!r}")
+        check_offset(self.pose, MAX_OFFSET, f"{self.kind} {self.name!r}")
+        object.__setattr__(self, "colour", _check_colour(self.colour))
+
+
+@dataclass(frozen=True)
+class Signal:
+    """A digital I/O signal; `number` is the controller's ($OUT[n] / $IN[n], DO/DI index)."""
+
+    name: str
+    direction: Literal["in", "out"]
+    number: int
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "signal")
+        if self.direction not in ("in", "out"):
+            raise ValueError(f"signal direction must be 'in' or 'out', not {self.direction!r}")
+        _check_number(self.number, "signal")
+
+
+@dataclass(frozen=True)
+class AllowedCollision:
+    """Two bodies (robot, tool, part or fixture names) allowed to touch, e.g. torch and seam."""
+
+    a: str
+    b: str
+
+
+FLANGE_TOOL = Tool(FLANGE)
+
+
+@dataclass(frozen=True)
+class Cell:
+    name: str
+    robots: tuple[RobotPlacement, ...] = ()
+    tools: tuple[Tool, ...] = ()
+    frames: tuple[Frame, ...] = ()
+    parts: tuple[Part, ...] = ()  # parts and fixtures, in file order
+    signals: tuple[Signal, ...] = ()
+    allowed_collisions: tuple[AllowedCollision, ...] = ()
+    description: str = ""
+    allow_external_meshes: bool = False
+    folder: Path | None = field(default=None, compare=False)  # mesh paths start here
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "cell")
+        check_text(self.description, "description")
+        for attr in ("robots", "tools", "frames", "parts", "signals", "allowed_collisions"):
+            object.__setattr__(self, attr, tuple(getattr(self, attr)))
+        _check_cell(self)
+
+    # -- lookups ------------------------------------------------------------------------------
+
+    def robot(self, name: str | None = None) -> RobotPlacement:
+        """The robot called `name`; without a name the cell's only robot."""
+        if name is None:
+            if len(self.robots) != 1:
+                raise KeyError(f"cell {self.name!r} has {len(self.robots)} robots: name one")
+            return self.robots[0]
+        return _find(self.robots, name, "robot", self.name)
+
+    def tool(self, name: str) -> Tool:
+        """The tool called `name`; 'tool0' is the bare flange."""
+        return FLANGE_TOOL if name == FLANGE else _find(self.tools, name, "tool", self.name)
+
+    def frame(self, name: str) -> Frame:
+        return _find(self.frames, name, "frame", self.name)
+
+    def part(self, name: str) -> Part:
+        return _find(self.parts, name, "part", self.name)
+
+    def signal(self, name: str) -> Signal:
+        return _find(self.signals, name, "signal", self.name)
+
+    def has_frame(self, name: str) -> bool:
+        return name == WORLD or any(f.name == name for f in self.frames)
+
+    def has_tool(self, name: str) -> bool:
+        return name == FLANGE or any(t.name == name for t in self.tools)
+
+    def frame_pose(self, name: str) -> Pose:
+        """Pose of frame `name` in world (composed through its parents)."""
+        pose = Pose()
+        while name != WORLD:
+            frame = self.frame(name)
+            pose = frame.pose @ pose
+            name = frame.parent
+        return pose
+
+    def part_pose(self, name: str) -> Pose:
+        """Pose of a part or fixture in world."""
+        part = self.part(name)
+        return self.frame_pose(part.frame) @ part.pose
+
+    def mesh_path(self, mesh: Mesh) -> Path:
+        """Where a mesh file is, resolved against the cell folder."""
+        path = Path(mesh.file)
+        return path if path.is_absolute() or self.folder is None else self.folder / path
+
+    def collision_allowed(self, a: str, b: str) -> bool:
+        return any({c.a, c.b} == {a, b} for c in self.allowed_collisions)
+
+    @property
+    def body_names(self) -> list[str]:
+        """Names a collision pair may use: robots, tools, parts and fixtures."""
+        return [x.name for group in (self.robots, self.tools, self.parts) for x in group]
+
+
+def _find(items, name: str, what: str, cell: str):
+    for item in items:
+        if item.name == name:
+            return item
+    known = ", ".join(i.name for i in items) or "none"
+    raise KeyError(f"cell {cell!r} has no {what} {name!r} (known: {known})")
+
+
+def _check_cell(cell: Cell) -> None:
+    """Cross-object rules; each failure names the offending entry for the loader."""
+    seen: dict[str, str] = {}
+    for group, items in (
+        ("robots", cell.robots),
+        ("tools", cell.tools),
+        ("frames", cell.frames),
+        ("parts", cell.parts),
+    ):
+        for i, item in enumerate(items):
+            where = (group, i, "name")
+            if item.name in RESERVED_NAMES:
+                raise ModelError(
+                    f"the name {item.name!r} is reserved", where=where, hint="choose another name"
+                )
+            if item.name in seen:
+                raise ModelError(
+                    f"duplicate name {item.name!r} (already used by a {seen[item.name]})",
+                    where=where,
+                    hint="give every robot, tool, frame, part and fixture its own name",
+                )
+            seen[item.name] = group[:-1]
+    frames = {f.name: f for f in cell.frames}
+    for i, frame in enumerate(cell.frames):
+        _check_frame_ref(frame.parent, frames, ("frames", i, "parent"))
+        chain, name = [frame.name], frame.parent
+        while name != WORLD and name in frames:
+            if name in chain:
+                raise ModelError(
+                    f"frame {frame.name!r} is its own ancestor ({' -> '.join(chain + [name])})",
+                    where=("frames", i, "parent"),
+                    hint="make the parent chain end at world",
+                )
+            chain.append(name)
+            name = frames[name].parent
+    for i, part in enumerate(cell.parts):
+        _check_frame_ref(part.frame, frames, ("parts", i, "frame"))
+    _check_unique_numbers(cell.tools, "tools", "tool")
+    _check_unique_numbers(cell.frames, "frames", "frame")
+    bodies = set(cell.body_names)
+    pairs = set()
+    for i, pair in enumerate(cell.allowed_collisions):
+        for attr in ("a", "b"):
+            if getattr(pair, attr) not in bodies:
+                raise ModelError(
+                    f"allowed collision names unknown body {getattr(pair, attr)!r}",
+                    where=("allowed_collisions", i, attr),
+                    hint=f"use one of: {', '.join(sorted(bodies)) or 'none defined'}",
+                )
+        key = frozenset((pair.a, pair.b))
+        if key in pairs:
+            raise ModelError(
+                f"collision pair {pair.a!r}-{pair.b!r} is listed twice",
+                where=("allowed_collisions", i, None),
+                hint="delete one of them",
+            )
+        pairs.add(key)
+    names, numbers = set(), set()
+    for i, signal in enumerate(cell.signals):
+        if signal.name in names:
+            raise ModelError(
+                f"duplicate signal name {signal.name!r}",
+                where=("signals", i, "name"),
+                hint="give every signal its own name",
+            )
+        if (signal.direction, signal.number) in numbers:
+            raise ModelError(
+                f"{signal.direction}put number {signal.number} is used by two signals",
+                where=("signals", i, "number"),
+                hint="give every signal its own controller number",
+            )
+        names.add(signal.name)
+        numbers.add((signal.direction, signal.number))
+
+
+def _check_frame_ref(name: str, frames: dict, where: tuple) -> None:
+    if name != WORLD and name not in frames:
+        raise ModelError(
+            f"unknown frame {name!r}",
+            where=where,
+            hint=f"use world or one of: {', '.join(frames) or 'no frames defined'}",
+        )
+
+
+def _check_unique_numbers(items, group: str, what: str) -> None:
+    used: dict[int, str] = {}
+    for i, item in enumerate(items):
+        if item.number is None:
+            continue
+        if item.number in used:
+            raise ModelError(
+                f"{what} number {item.number} is used by {used[item.number]!r} too",
+                where=(group, i, "number"),
+                hint=f"give every {what} its own controller number",
+            )
+        used[item.number] = item.name

@@ -1,0 +1,382 @@
+"""Read and write program files (format 1): mm, degrees, mm/s and percent in the file, SI inside.
+
+`load_program` checks XML syntax, the schema (`program.xsd`), values, point references and, when
+a cell is given, that every robot, tool, frame, signal and part named exists in it. The first
+problem raises one `OlpError` pointing at file:line:column; the file is only read.
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import contextmanager
+from pathlib import Path
+
+from lxml import etree
+
+from olp.cell import xmlfile
+from olp.cell.model import WORLD, Cell, ModelError
+from olp.cell.xmlfile import fmt, pose_text
+from olp.errors import OlpError
+from olp.program.instructions import (
+    Circ,
+    Comment,
+    Gripper,
+    Instruction,
+    Lin,
+    Ptp,
+    SetOutput,
+    SourceLocation,
+    Spline,
+    Wait,
+    WaitInput,
+)
+from olp.program.program import Program
+from olp.program.targets import CartesianTarget, JointTarget, PointRef, Target, TargetLike
+from olp.program.validate import check_program
+from olp.robot.configuration import Branch
+
+SCHEMA = Path(__file__).with_name("program.xsd")
+MAX_JOINTS = 12
+BRANCH_ATTRIBUTES = ("shoulder", "elbow", "wrist")
+
+
+def load_program(path: str | Path, cell: Cell | None = None) -> Program:
+    """Load a program file; with `cell`, also check the names it uses against the cell."""
+    path = Path(path)
+    xml = xmlfile.read(path, "program", SCHEMA)
+    return _ProgramReader(xml).program(cell)
+
+
+def save_program(program: Program, path: str | Path) -> Path:
+    """Write `program` atomically to `path`; returns the path."""
+    path = Path(path)
+    try:
+        xmlfile.write_atomic(path, program_to_bytes(program))
+    except OSError as err:
+        raise xmlfile.save_error(path, err) from None
+    return path
+
+
+# -- reading ----------------------------------------------------------------------------------
+
+
+class _ProgramReader(xmlfile.Reader):
+    def __init__(self, xml: xmlfile.XmlFile) -> None:
+        super().__init__(xml)
+        self.point_elements: dict[str, etree._Element] = {}
+        self.instruction_elements: list[etree._Element] = []
+
+    @contextmanager
+    def at(self, el, attribute: str | None = None):
+        try:
+            yield
+        except (ValueError, TypeError, KeyError) as err:
+            message = err.args[0] if isinstance(err, KeyError) else str(err)
+            raise self.xml.error(message, el, attribute, hint="correct the value") from None
+
+    def program(self, cell: Cell | None) -> Program:
+        root = self.xml.root
+        description = root.findtext("description") or ""
+        points: dict[str, Target] = {}
+        for el in root.iterfind("points/point"):
+            name = el.get("name")
+            if name in points:
+                first = self.point_elements[name].sourceline
+                raise self.xml.error(
+                    f"duplicate point name {name!r} (first taught on line {first})",
+                    el,
+                    "name",
+                    hint="rename one of them; moves refer to points by name",
+                )
+            points[name] = self.target(el[0])
+            self.point_elements[name] = el
+        instructions = []
+        for el in root.iterfind("instructions/*"):
+            instructions.append(self.instruction(el))
+            self.instruction_elements.append(el)
+        with self.at(root):
+            program = Program(
+                name=root.get("name"),
+                instructions=instructions,
+                points=points,
+                robot=root.get("robot"),
+                description=description,
+                source=str(self.xml.path),
+            )
+        try:
+            check_program(program, cell)
+        except ModelError as err:
+            raise self._model_error(err) from None
+        return program
+
+    def _model_error(self, err: ModelError) -> OlpError:
+        group, key, attribute, k = (tuple(err.where) + (None,) * 4)[:4]
+        if group == "points":
+            el = self.point_elements[key][0]  # the <joints> or <pose> of the point
+            return self.xml.error(err.message, el, attribute, hint=err.hint)
+        if group == "instructions":
+            el = self.instruction_elements[key]
+            if attribute in ("to", "via") and el.get(attribute) is None:
+                el, attribute = self._slot_child(el, k), "point"
+            elif attribute in ("target", "frame"):
+                el = self._slot_child(el, k)[0]
+                attribute = None if attribute == "target" else attribute
+            return self.xml.error(err.message, el, attribute, hint=err.hint)
+        return self.xml.error(err.message, self.xml.root, attribute, hint=err.hint)
+
+    @staticmethod
+    def _slot_child(el, k: int):
+        """The <via>/<to> child element holding target k of a move."""
+        if el.tag == "spline":
+            return el.findall("to")[k]
+        return el.find("via" if el.tag == "circ" and k == 0 else "to")
+
+    # targets
+
+    def target(self, el) -> Target:
+        if el.tag == "joints":
+            with self.at(el):
+                return JointTarget(self.joints(el))
+        pose = self.pose(el)
+        given = [a for a in BRANCH_ATTRIBUTES if el.get(a) is not None]
+        branch = None
+        if given:
+            if len(given) != 3:
+                missing = next(a for a in BRANCH_ATTRIBUTES if a not in given)
+                raise self.xml.error(
+                    f"configuration is incomplete: {missing} is missing",
+                    el,
+                    given[0],
+                    hint="give shoulder, elbow and wrist together, or none of them",
+                )
+            branch = Branch(*(el.get(a) for a in BRANCH_ATTRIBUTES))
+        hint_el = el.find("joints_hint")
+        hint = None if hint_el is None else self.joints(hint_el)
+        with self.at(el):
+            return CartesianTarget(pose, el.get("frame", WORLD), branch, hint)
+
+    def joints(self, el) -> tuple[float, ...]:
+        given = [i for i in range(1, MAX_JOINTS + 1) if el.get(f"j{i}_deg") is not None]
+        if not given:
+            raise self.xml.error(
+                f"<{el.tag}> has no joint values", el, hint='write j1_deg="..." j2_deg="..." ...'
+            )
+        for i in range(1, given[-1] + 1):
+            if i not in given:
+                raise self.xml.error(
+                    f"j{i}_deg is missing (j{given[-1]}_deg is given)",
+                    el,
+                    hint=f"give every axis from j1_deg to j{given[-1]}_deg",
+                )
+        return tuple(self.degrees(el, f"j{i}_deg") for i in given)
+
+    def slot(self, el, name: str) -> TargetLike:
+        """The target in attribute `name` or in the child element <name>."""
+        child = el.find(name)
+        ref = el.get(name)
+        what = f"<{el.tag}> {'auxiliary point' if name == 'via' else 'target'}"
+        if ref is not None and child is not None:
+            raise self.xml.error(
+                f"{what} is given twice ({name}=... and <{name}>)",
+                el,
+                name,
+                hint="keep one of them",
+            )
+        if ref is not None:
+            return PointRef(ref)
+        if child is None:
+            raise self.xml.error(
+                f"{what} is missing",
+                el,
+                hint=f'name a taught point ({name}="P1") or add <{name}><pose .../></{name}>',
+            )
+        return self.slot_element(child)
+
+    def slot_element(self, child) -> TargetLike:
+        ref = child.get("point")
+        if (ref is None) == (len(child) == 0):
+            raise self.xml.error(
+                f"<{child.tag}> needs either point=\"NAME\" or one <pose>/<joints> inside",
+                child,
+                hint=f'write <{child.tag} point="P1"/> or <{child.tag}><pose .../></{child.tag}>',
+            )
+        return PointRef(ref) if ref is not None else self.target(child[0])
+
+    # instructions
+
+    def instruction(self, el) -> Instruction:
+        source = SourceLocation(str(self.xml.path), el.sourceline)
+        tag = el.tag
+        if tag == "comment":
+            return Comment(el.text or "", source=source)
+        if tag in ("ptp", "lin", "circ", "spline"):
+            return self.move(el, source)
+        with self.at(el):
+            if tag == "wait":
+                return Wait(self.number(el, "time_s", unit=" in s"), source=source)
+            if tag == "set_output":
+                return SetOutput(el.get("signal"), self.boolean(el, "value"), source=source)
+            if tag == "wait_input":
+                timeout = self.number(el, "timeout_s", unit=" in s")
+                return WaitInput(el.get("signal"), self.boolean(el, "value"), timeout, source=source)
+            return Gripper(el.get("action"), el.get("tool"), el.get("part"), source=source)
+
+    def move(self, el, source: SourceLocation) -> Instruction:
+        tool = el.get("tool")
+        if el.tag == "ptp":
+            target = self.slot(el, "to")
+            values = dict(
+                speed=self.percent(el, "velocity_percent"),
+                acceleration=self.percent(el, "acceleration_percent"),
+                zone=self.mm(el, "zone_mm"),
+                zone_fraction=self.percent(el, "zone_percent"),
+            )
+            with self.at(el):
+                return Ptp(target, tool=tool, source=source, **values)
+        path = dict(
+            speed=self.mm(el, "speed_mm_s"),
+            acceleration=self.mm(el, "acceleration_mm_s2"),
+            zone=self.mm(el, "zone_mm"),
+            tool=tool,
+            orientation=el.get("orientation", "slerp"),
+            source=source,
+        )
+        with self.at(el):
+            if el.tag == "lin":
+                return Lin(self.slot(el, "to"), **path)
+            if el.tag == "circ":
+                via, to = self.slot(el, "via"), self.slot(el, "to")
+                return Circ(via, to, angle=self.degrees(el, "angle_deg"), **path)
+            targets = tuple(self.slot_element(c) for c in el.iterfind("to"))
+            return Spline(targets, **path)
+
+    def percent(self, el, name: str) -> float | None:
+        value = self.number(el, name, unit=" in percent")
+        return None if value is None else value / 100.0
+
+
+# -- writing ----------------------------------------------------------------------------------
+
+
+def program_to_bytes(program: Program) -> bytes:
+    root = etree.Element("program")
+    root.set("format", xmlfile.FORMAT)
+    root.set("name", program.name)
+    if program.robot is not None:
+        root.set("robot", program.robot)
+    if program.description:
+        etree.SubElement(root, "description").text = program.description
+    points = etree.SubElement(root, "points")
+    for name, target in program.points.items():
+        el = etree.SubElement(points, "point")
+        el.set("name", name)
+        _target(el, target)
+    body = etree.SubElement(root, "instructions")
+    for instruction in program.instructions:
+        _instruction(body, instruction)
+    return xmlfile.to_bytes(root)
+
+
+def _set(el, **attributes) -> None:
+    for key, value in attributes.items():
+        if value is not None:
+            el.set(key, value)
+
+
+def _num(value: float | None, factor: float = 1.0) -> str | None:
+    return None if value is None else fmt(value * factor)
+
+
+def _joints(el, joints) -> None:
+    for i, q in enumerate(joints, 1):
+        el.set(f"j{i}_deg", fmt(math.degrees(q)))
+
+
+def _target(parent, target: Target) -> None:
+    if isinstance(target, JointTarget):
+        _joints(etree.SubElement(parent, "joints"), target.joints)
+        return
+    el = etree.SubElement(parent, "pose")
+    el.set("frame", target.frame)
+    for key, value in pose_text(target.pose):
+        el.set(key, value)
+    if target.branch is not None:
+        _set(el, shoulder=target.branch.shoulder, elbow=target.branch.elbow, wrist=target.branch.wrist)
+    if target.joints_hint is not None:
+        _joints(etree.SubElement(el, "joints_hint"), target.joints_hint)
+
+
+def _slot(el, name: str, target: TargetLike, inline: list) -> None:
+    if isinstance(target, PointRef):
+        el.set(name, target.name)
+    else:
+        inline.append((name, target))
+
+
+def _inline(el, inline: list) -> None:
+    for name, target in inline:
+        _target(etree.SubElement(el, name), target)
+
+
+def _path_attributes(el, move) -> None:
+    _set(
+        el,
+        speed_mm_s=_num(move.speed, 1000.0),
+        acceleration_mm_s2=_num(move.acceleration, 1000.0),
+        zone_mm=_num(move.zone, 1000.0),
+        tool=move.tool,
+        orientation=None if move.orientation == "slerp" else move.orientation,
+    )
+
+
+def _instruction(body, ins: Instruction) -> None:
+    inline: list = []
+    if isinstance(ins, Ptp):
+        el = etree.SubElement(body, "ptp")
+        _slot(el, "to", ins.target, inline)
+        _set(
+            el,
+            velocity_percent=_num(ins.speed, 100.0),
+            acceleration_percent=_num(ins.acceleration, 100.0),
+            zone_mm=_num(ins.zone, 1000.0),
+            zone_percent=_num(ins.zone_fraction, 100.0),
+            tool=ins.tool,
+        )
+    elif isinstance(ins, Lin):
+        el = etree.SubElement(body, "lin")
+        _slot(el, "to", ins.target, inline)
+        _path_attributes(el, ins)
+    elif isinstance(ins, Circ):
+        el = etree.SubElement(body, "circ")
+        _slot(el, "via", ins.via, inline)
+        _slot(el, "to", ins.target, inline)
+        _set(el, angle_deg=None if ins.angle is None else fmt(math.degrees(ins.angle)))
+        _path_attributes(el, ins)
+    elif isinstance(ins, Spline):
+        el = etree.SubElement(body, "spline")
+        _path_attributes(el, ins)
+        for target in ins.targets:
+            to = etree.SubElement(el, "to")
+            if isinstance(target, PointRef):
+                to.set("point", target.name)
+            else:
+                _target(to, target)
+    elif isinstance(ins, Wait):
+        _set(etree.SubElement(body, "wait"), time_s=fmt(ins.seconds))
+    elif isinstance(ins, SetOutput):
+        _set(etree.SubElement(body, "set_output"), signal=ins.signal, value=_bool(ins.value))
+    elif isinstance(ins, WaitInput):
+        el = etree.SubElement(body, "wait_input")
+        _set(el, signal=ins.signal, value=_bool(ins.value), timeout_s=_num(ins.timeout))
+    elif isinstance(ins, Gripper):
+        _set(etree.SubElement(body, "gripper"), action=ins.action, tool=ins.tool, part=ins.part)
+    elif isinstance(ins, Comment):
+        etree.SubElement(body, "comment").text = ins.text
+    else:
+        raise TypeError(f"cannot save instruction {ins!r}")
+    if inline:
+        _inline(el, inline)
+
+
+def _bool(value: bool) -> str:
+    return "true" if value else "false"

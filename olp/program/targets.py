@@ -1,0 +1,90 @@
+"""Where a move goes: a joint vector, a Cartesian pose in a frame, or a named taught point.
+
+Frozen values in SI units (rad, m). `PointRef` names a point of the program (`Program.points`),
+so several moves share one taught point and touching it up changes all of them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+from olp.cell.model import MAX_OFFSET, WORLD, check_name, check_offset
+from olp.geometry import Pose
+from olp.robot.configuration import Branch
+
+MAX_JOINT = 4 * math.pi  # rad; no industrial axis turns more than two revolutions either way
+
+
+def _joint_tuple(values: Sequence[float], what: str) -> tuple[float, ...]:
+    joints = tuple(float(v) for v in values)
+    if not joints:
+        raise ValueError(f"{what} needs at least one joint value")
+    for i, v in enumerate(joints, 1):
+        if not math.isfinite(v):
+            raise ValueError(f"{what} joint {i} is {v!r}, not a finite number")
+        if abs(v) > MAX_JOINT:
+            raise ValueError(
+                f"{what} joint {i} is {math.degrees(v):g} deg, beyond +-720 deg: "
+                "are the values in degrees where radians are expected?"
+            )
+    return joints
+
+
+@dataclass(frozen=True)
+class JointTarget:
+    """Axis values in rad (m for prismatic axes), in the robot's joint order."""
+
+    joints: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "joints", _joint_tuple(self.joints, "joint target"))
+
+    @classmethod
+    def from_degrees(cls, *degrees: float) -> JointTarget:
+        """`JointTarget.from_degrees(0, -90, 90, 0, 0, 0)`: what a pendant shows."""
+        if len(degrees) == 1 and isinstance(degrees[0], (list, tuple)):
+            degrees = tuple(degrees[0])
+        return cls(tuple(math.radians(d) for d in degrees))
+
+    @property
+    def degrees(self) -> tuple[float, ...]:
+        return tuple(math.degrees(v) for v in self.joints)
+
+
+@dataclass(frozen=True)
+class CartesianTarget:
+    """A TCP pose in `frame` (a cell frame name or 'world').
+
+    `branch` pins the arm configuration; `joints_hint` is the joint vector the point was taught at
+    (pendants store it; post-processors derive KUKA S/T or ABB cf from it).
+    """
+
+    pose: Pose
+    frame: str = WORLD
+    branch: Branch | None = None
+    joints_hint: tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        check_offset(self.pose, MAX_OFFSET, "target")
+        if self.frame != WORLD:
+            check_name(self.frame, "frame")
+        if self.branch is not None and not isinstance(self.branch, Branch):
+            raise TypeError(f"branch must be a Branch, not {type(self.branch).__name__}")
+        if self.joints_hint is not None:
+            object.__setattr__(self, "joints_hint", _joint_tuple(self.joints_hint, "joints hint"))
+
+
+@dataclass(frozen=True)
+class PointRef:
+    """A reference to the program's taught point `name`."""
+
+    name: str
+
+    def __post_init__(self) -> None:
+        check_name(self.name, "point")
+
+
+Target = JointTarget | CartesianTarget
+TargetLike = Target | PointRef
