@@ -369,6 +369,8 @@ def collision_cell() -> Cell:
         ),
         signals=(Signal("spindle_on", "out", 1),),
         allowed_collisions=(
+            AllowedCollision("spindle", "casting_left"),  # the burr works on the casting's edge
+            AllowedCollision("spindle", "casting_right"),
             AllowedCollision("casting_left", "table_left"),
             AllowedCollision("casting_right", "table_right"),
         ),
@@ -380,7 +382,7 @@ def collision_program(cell: Cell) -> Program:
                    description="Deburr two castings; the move between them is deliberately naive.")
     prog.defaults(tool="spindle")
     t = Teacher(cell, prog, "spindle")
-    home = t.joints("home", (0, -40, 20, 0, 80, 0))  # arm drawn back, clear of the pillar
+    home = t.joints("home", (0, -60, 20, 0, 90, 0))  # arm drawn back, clear of the pillar
     down = dict(a=0, b=180, c=0)
     pts = {}
     for side in ("left", "right"):

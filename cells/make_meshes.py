@@ -31,6 +31,7 @@ TORCH_BEND_DEG = 22.0
 TORCH_NECK_TIP = 30.0  # straight neck piece after the bend
 TORCH_NOZZLE = 60.0  # gas nozzle length
 WIRE_STICKOUT = 15.0  # TCP: wire tip beyond the nozzle
+ARC_GAP = 3.0  # the drawn wire stops this short of the TCP, so the mesh only touches in a crash
 
 
 def torch_tcp() -> tuple[np.ndarray, float]:
@@ -149,9 +150,9 @@ def torch() -> trimesh.Trimesh:
     parts.append(_revolve(nozzle, frame))
     tip = [(0, 0), (4.0, 0), (4.0, TORCH_NOZZLE - 10), (2.0, TORCH_NOZZLE - 4), (0, TORCH_NOZZLE - 4)]
     parts.append(_revolve(tip, frame))
-    # the wire from the contact tip to the TCP (thin, so the tip is visible)
+    # the wire from the contact tip to the arc (thin, so the tip is visible)
     tcp, _ = torch_tcp()
-    parts.append(_cylinder(0.6, neck_end + (TORCH_NOZZLE - 4) * d, tcp))
+    parts.append(_cylinder(0.6, neck_end + (TORCH_NOZZLE - 4) * d, tcp - ARC_GAP * d))
     return _join(parts)
 
 
@@ -245,7 +246,7 @@ def conveyor() -> trimesh.Trimesh:
                               (x * (length / 2 - 40), y * (width / 2 - 10), -(CONVEYOR_HEIGHT + 55) / 2)))
     for x in (-1, 1):  # drive and tail drums
         parts.append(_cylinder(22.0, (x * length / 2, -width / 2, -22), (x * length / 2, width / 2, -22)))
-    parts.append(_box((30, width + 60, 80), (length / 2 - 15, 0, 25)))  # end stop
+    parts.append(_box((30, width + 60, 50), (length / 2 - 15, 0, 10)))  # end stop, lower than a part
     parts.append(_box((20, 20, 30), (length / 2 - 60, width / 2 + 30, 20)))  # part-present sensor
     return _join(parts)
 

@@ -39,6 +39,8 @@
     <pose x_mm="0" y_mm="0" z_mm="50" a_deg="0" b_deg="0" c_deg="0"/>
     <cylinder radius_mm="120" length_mm="100"/>
   </part>
+  <allow_collision a="spindle" b="casting_left"/>
+  <allow_collision a="spindle" b="casting_right"/>
   <allow_collision a="casting_left" b="table_left"/>
   <allow_collision a="casting_right" b="table_right"/>
   <signal name="spindle_on" direction="out" number="1"/>

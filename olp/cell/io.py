@@ -7,7 +7,6 @@ first problem raises one `OlpError` pointing at file:line:column; the file is on
 
 from __future__ import annotations
 
-import math
 from contextlib import contextmanager
 from pathlib import Path
 

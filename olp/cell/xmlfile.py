@@ -105,7 +105,7 @@ def _find_attribute(text: str, name: str, start: int) -> int:
 def read(path: str | Path, root_tag: str, schema_file: Path) -> XmlFile:
     """Parse and schema-check `path`; raise one OlpError (file:line:col + hint) on any problem."""
     path = Path(path)
-    what = "cell" if root_tag == "cell" else root_tag
+    what = root_tag  # 'cell' or 'program', for the messages
     try:
         size = path.stat().st_size
         if size > MAX_FILE_BYTES:
@@ -116,7 +116,7 @@ def read(path: str | Path, root_tag: str, schema_file: Path) -> XmlFile:
             )
         data = path.read_bytes()
     except FileNotFoundError:
-        raise OlpError(f"no such file", file=path, hint=f"check the path of the {what} file") from None
+        raise OlpError("no such file", file=path, hint=f"check the path of the {what} file") from None
     except IsADirectoryError:
         raise OlpError("is a folder, not a file", file=path, hint=f"give the {what} XML file") from None
     except OSError as err:
@@ -184,23 +184,22 @@ def _validate(xml: XmlFile, schema_file: Path) -> None:
     entry = schema.error_log[0]
     line = entry.line or 1
     column = entry.column or _column_in_line(xml, line, entry.message)
-    message = entry.message.rstrip(".")
+    message = f"not a valid file: {entry.message.rstrip('.')}"
     hint = f"see {schema_file.name} in the olp package for the allowed elements and attributes"
-    number = re.match(
-        r"Element '(\w+)', attribute '(\w+)': '(.*)' is not a valid value of the atomic type "
-        r"'xs:(double|integer)'",
-        message,
-        re.S,
-    )
-    if number:
-        tag, attribute, value, kind = number.groups()
-        unit = attribute.rsplit("_", 1)[-1] if "_" in attribute else ""
-        message = f"<{tag}> {attribute}={value!r} is not {'a number' if kind == 'double' else 'a whole number'}"
-        hint = f"write a {'decimal' if kind == 'double' else 'whole'} number" + (
-            f" (unit: {unit})" if unit in ("mm", "deg", "percent", "s", "kg", "s2") else ""
-        )
-    raise OlpError(f"not a valid file: {message}" if not number else message,
-                   file=xml.path, line=line, column=column, hint=hint)
+    bad_number = _BAD_NUMBER.match(entry.message)
+    if bad_number:  # the commonest slip gets a plain message: speed_mm_s="fast"
+        tag, attribute, value, kind = bad_number.groups()
+        whole = kind == "integer"
+        message = f"<{tag}> {attribute}={value!r} is not a {'whole ' if whole else ''}number"
+        hint = f"write a {'whole' if whole else 'decimal'} number, e.g. {'3' if whole else '12.5'}"
+    raise OlpError(message, file=xml.path, line=line, column=column, hint=hint)
+
+
+_BAD_NUMBER = re.compile(
+    r"Element '(\w+)', attribute '(\w+)': '(.*)' is not a valid value of the atomic type "
+    r"'xs:(double|integer)'",
+    re.S,
+)
 
 
 def _column_in_line(xml: XmlFile, line: int, message: str) -> int:

@@ -3,7 +3,7 @@
   <description>Deburr two castings; the move between them is deliberately naive.</description>
   <points>
     <point name="home">
-      <joints j1_deg="0" j2_deg="-40" j3_deg="20" j4_deg="0" j5_deg="80" j6_deg="0"/>
+      <joints j1_deg="0" j2_deg="-60" j3_deg="20" j4_deg="0" j5_deg="90" j6_deg="0"/>
     </point>
     <point name="left_above">
       <pose frame="stand_left" x_mm="0" y_mm="0" z_mm="250" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
