@@ -221,11 +221,8 @@ class _CellReader(xmlfile.Reader):
 
 def robot_models() -> list[str]:
     """Names of the robots in the library."""
-    try:
-        from olp.robot.library import robot_names
-    except ImportError:  # the library module is optional while the robot package grows
-        root = Path(__file__).resolve().parents[2] / "robots"
-        return sorted(p.parent.name for p in root.glob("*/robot.urdf"))
+    from olp.robot.library import robot_names
+
     return list(robot_names())
 
 

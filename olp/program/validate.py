@@ -38,10 +38,8 @@ def check_program(program: Program, cell: Cell | None = None, dof: int | None = 
 
 
 def robot_dof(model: str) -> int | None:
-    try:
-        from olp.robot.library import load_robot
-    except ImportError:  # the library is optional while the robot package grows
-        return None
+    from olp.robot.library import load_robot
+
     return len(load_robot(model).joint_names)
 
 
