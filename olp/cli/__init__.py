@@ -15,6 +15,13 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "robots": ("robots", "list the robots in the library"),
     "robot": ("robot_info", "show a robot's data, FK/IK and configuration flags at a pose"),
     "show": ("show", "print a summary of a cell and, optionally, one of its programs"),
+    "check": ("check", "check a program: reach, limits, singularities, collisions, cycle time"),
+    "run": ("run", "simulate a program: cycle time, instruction timing, joint trace as CSV"),
+    "render": ("render", "render a picture of a cell and a program's path (PNG)"),
+    "gui": ("gui", "open the desktop application"),
+    "export": ("export", "post-process a program to controller text (KUKA KRL, ABB RAPID ...)"),
+    "import": ("import_", "read a controller program (.src, .mod ...) into an olp program file"),
+    "posts": ("posts", "list the installed post-processors"),
 }
 
 

@@ -1,0 +1,114 @@
+"""Check benchmark: a full check of each demo program against a fixed 4 ms sampling check.
+
+For each demo program (planned once, not timed): the full check `olp.sim.checks.check_path`
+(world built from the cell, reach, limits, singularities, speeds, the collision sweep by
+conservative advancement), and as the baseline, in the same run and the same world, a check of
+every pair at states 4 ms apart. Prints trajectory samples checked per second, the real-time
+factor (program duration / CPU time of the check) of both, and whether the sweep found every colliding pair
+the 4 ms check found (and where it found more). Goal: full check >= 200x faster than real time,
+no missed contact.
+
+    .venv/bin/python bench/check.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+DEMOS = {"kuka_arc_welding": "weld_seams", "abb_pick_and_place": "pick_and_place",
+         "collision_demo": "deburr_naive"}
+BASELINE_STEP = 0.004  # s
+
+
+def best(fn, repeat: int):
+    """(least CPU time of this process, last result) over `repeat` runs. CPU time, not wall
+    time: the figures should not depend on what else the machine is doing (PyBullet runs in this
+    process, so its work counts)."""
+    fastest, result = float("inf"), None
+    for _ in range(repeat):
+        start = time.process_time()
+        result = fn()
+        fastest = min(fastest, time.process_time() - start)
+    return fastest, result
+
+
+def fixed_step_contacts(cell, program, path, clearance: float) -> set:
+    """Every checked pair at states 4 ms apart; the pairs found in contact."""
+    from olp.sim.carry import carry_phases
+    from olp.sim.world import World
+
+    tools = sorted({getattr(i, "tool", None) for i in program.instructions} - {None})
+    found = set()
+    with World(cell, program.robot, tools=tools) as world:
+        phases = carry_phases(world, path, program, rest_depth=0.001)
+        world.reset()
+        for phase in phases:
+            world.set_joints(path.at(phase.t0))
+            for part in phase.release:
+                world.release(part)
+            for part in phase.grip:
+                world.grip(part)
+            pairs = world.pairs(phase.allowed)
+            resting = {frozenset(r) for r in phase.resting}
+            for t in np.arange(phase.t0, phase.t1, BASELINE_STEP):
+                world.set_joints(path.at(t))
+                for pair in pairs:
+                    prox = world.closest_points(pair, clearance)
+                    depth = 0.001 if frozenset(pair.bodies) in resting else 1e-4
+                    if prox is not None and prox.distance < -depth:
+                        found.add((pair.a.label, pair.b.label))
+    return found
+
+
+def main() -> None:
+    from olp.cell.io import load_cell
+    from olp.errors import OlpError
+    from olp.program.io import load_program
+    from olp.sim.checks import check_path, plan_path
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    print(f"{'program':<32} {'duration':>9} {'samples':>8} | {'full check':>10} {'samples/s':>10} "
+          f"{'x real time':>11} | {'4 ms check':>10} {'x real time':>11} | {'ratio':>6}  contacts")
+    worst = float("inf")
+    for cell_name, program_name in DEMOS.items():
+        cell = load_cell(REPO / "cells" / cell_name)
+        program = load_program(REPO / "cells" / cell_name / "programs" / f"{program_name}.xml", cell)
+        label = f"{cell_name}/{program_name}"
+        try:
+            path, _ = plan_path(program, cell)
+        except OlpError as err:
+            print(f"{label:<32} not plannable: {err.message}")
+            continue
+        check_path(cell, program, path)  # warm the caches (meshes, imports)
+        seconds, report = best(lambda: check_path(cell, program, path), args.repeat)
+        baseline, reference = best(lambda: fixed_step_contacts(cell, program, path, 0.002), 1)
+        found = {(f"{i.bodies[0]}/{i.links[0]}" if i.links[0] else i.bodies[0],
+                  f"{i.bodies[1]}/{i.links[1]}" if i.links[1] else i.bodies[1])
+                 for i in report.of_kind("collision")}
+        missed = reference - found
+        verdict = "none missed" if not missed else f"MISSED {sorted(missed)}"
+        if found - reference:
+            verdict += f", {len(found - reference)} pair(s) only the sweep saw"
+        duration = path.duration
+        worst = min(worst, duration / seconds)
+        print(f"{label:<32} {duration:8.2f}s {len(path.t):8d} | {seconds * 1e3:8.1f}ms "
+              f"{len(path.t) / seconds:10.0f} {duration / seconds:10.0f}x | {baseline * 1e3:8.0f}ms "
+              f"{duration / baseline:10.1f}x | {baseline / seconds:5.0f}x  {verdict}")
+        print(f"{'':<32} sweep: {report.stats['states']} states, {report.stats['queries']} distance "
+              f"queries; {len(found)} colliding pairs")
+    if worst < float("inf"):
+        print(f"slowest full check: {worst:.0f}x faster than real time (goal: 200x)")
+
+
+if __name__ == "__main__":
+    main()

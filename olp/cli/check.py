@@ -1,0 +1,94 @@
+"""Check a program in its cell: reachability, joint limits, singularities, joint speeds,
+collisions with a clearance margin, cycle time. Exit code 0: clean (warnings allowed);
+1: a check failed; 2: bad input.
+
+CELL is a cell folder or its cell.xml; PROGRAM a program file or the name of a program in the
+cell's programs/ folder. --json writes the report in the schema of olp/sim/report_schema.md;
+--junit writes JUnit XML for CI systems.
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("cell", help="cell folder or cell.xml")
+    parser.add_argument("program", help="program file, or a program name in CELL/programs/")
+    parser.add_argument("--json", metavar="FILE", help="write the report as JSON ('-' for stdout)")
+    parser.add_argument("--junit", metavar="FILE", help="write the report as JUnit XML")
+    parser.add_argument("--clearance", metavar="MM", type=float, default=2.0,
+                        help="warn when bodies pass nearer than this (default 2 mm)")
+    parser.add_argument("--max-cycle-time", metavar="S", type=float,
+                        help="fail when the cycle takes longer than this")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar; print only the verdict")
+
+
+def run(args) -> int:
+    from olp.sim.checks import CheckOptions, check_program
+    from olp.testing import load_cell_and_program
+
+    cell, program = load_cell_and_program(args.cell, args.program)
+    options = CheckOptions(clearance=_clearance(args.clearance), max_cycle_time=args.max_cycle_time)
+    with ProgressBar(f"checking {program.name}", enabled=not args.quiet) as bar:
+        report = check_program(cell, program, options, progress=bar.update)
+    write_outputs(report, args.json, args.junit)
+    if args.json != "-":
+        print(report.summary() if args.quiet else report.to_text())
+    return 0 if report.ok else 1
+
+
+def _clearance(mm: float) -> float:
+    from olp.errors import OlpError
+
+    if not 0.0 <= mm <= 1000.0:
+        raise OlpError(f"--clearance {mm:g} mm is outside 0..1000 mm", hint="give the margin in mm")
+    return mm / 1000.0
+
+
+def write_outputs(report, json_file: str | None, junit_file: str | None) -> None:
+    from pathlib import Path
+
+    from olp.errors import OlpError
+
+    for name, data in ((json_file, report.to_json().encode() + b"\n"), (junit_file, None)):
+        if name is None:
+            continue
+        if data is None:
+            data = report.to_junit()
+        if name == "-":
+            sys.stdout.write(data.decode())
+            continue
+        try:
+            Path(name).write_bytes(data)
+        except OSError as err:
+            raise OlpError(f"cannot write {name}: {err.strerror}", file=name) from None
+
+
+class ProgressBar:
+    """A one-line bar on stderr, only on a terminal; update(fraction) with 0..1."""
+
+    WIDTH = 30
+
+    def __init__(self, label: str, enabled: bool = True):
+        self.label = label
+        self.enabled = enabled and sys.stderr.isatty()
+        self.shown = -1
+
+    def __enter__(self) -> ProgressBar:
+        return self
+
+    def update(self, fraction: float) -> None:
+        if not self.enabled:
+            return
+        step = int(max(0.0, min(1.0, fraction)) * 100)
+        if step != self.shown:
+            self.shown = step
+            filled = step * self.WIDTH // 100
+            sys.stderr.write(f"\r{self.label} [{'#' * filled}{'.' * (self.WIDTH - filled)}] {step:3d}%")
+            sys.stderr.flush()
+
+    def __exit__(self, *exc) -> None:
+        if self.enabled and self.shown >= 0:
+            sys.stderr.write("\r" + " " * (len(self.label) + self.WIDTH + 8) + "\r")
+            sys.stderr.flush()

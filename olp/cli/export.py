@@ -1,0 +1,103 @@
+"""Post-process a program to controller text (KUKA KRL, ABB RAPID or any installed plugin).
+
+CELL is a cell folder or its cell.xml; PROGRAM a program file or the name of one in CELL/programs/.
+The program is planned first (so the configuration flags select the joint solution the
+simulation used), written to DIR, then read back and checked (the fidelity check). Prints the
+files written and every issue. Exit code 1 when the post-processor reported errors, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+SEVERITY_ORDER = {"error": 0, "warning": 1, "info": 2}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("cell", help="cell folder or cell.xml")
+    parser.add_argument("program", help="program file, or a program name in CELL/programs/")
+    parser.add_argument("--post", help="post-processor (see `olp posts`); default: the one for the robot's "
+                        "controller language")
+    parser.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the written files")
+    parser.add_argument("--style", help="KRL: inline (the pendant's inline forms, default) or plain")
+    parser.add_argument("--options", metavar="FILE", help="a TOML file with style, max_moves_per_part, "
+                        "[templates] and [settings]")
+    parser.add_argument("--max-moves", type=int, metavar="N", help="split the program into parts of at most N moves")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="a setting of the post-processor, e.g. kss_version=8.6.7 (repeatable)")
+    parser.add_argument("--no-plan", action="store_true", help="do not run the motion planner; solve the "
+                        "points along the program instead")
+    parser.add_argument("--no-verify", action="store_true", help="skip reading the text back (fidelity check)")
+    parser.add_argument("--quiet", action="store_true", help="print only errors and warnings")
+
+
+def run(args: argparse.Namespace) -> int:
+    from olp.cell.io import load_cell
+    from olp.cli.show import program_path
+    from olp.errors import OlpError
+    from olp.post import registry
+    from olp.post.api import ExportOptions
+    from olp.post.service import export_program
+    from olp.program.io import load_program
+    from olp.robot.library import load_robot
+
+    cell = load_cell(args.cell)
+    program = load_program(program_path(cell.folder, args.program), cell)
+    post = args.post
+    if post is None:
+        language = load_robot(cell.robot(program.robot).model).controller.language
+        post = registry.for_language(language)
+        if post is None:
+            raise OlpError(f"no post-processor for the robot's controller language {language!r}",
+                           hint="name one with --post (see `olp posts`)")
+    overrides = dict(style=args.style, max_moves_per_part=args.max_moves)
+    settings = dict(_setting(text) for text in args.set)
+    if args.options:
+        options = ExportOptions.from_toml(args.options, **overrides)
+    else:
+        options = ExportOptions(**{k: v for k, v in overrides.items() if v is not None})
+    if settings or args.no_verify:
+        from dataclasses import replace
+
+        options = replace(options, settings={**options.settings, **settings}, verify=not args.no_verify)
+    trajectory = None if args.no_plan else _plan(program, cell, args.quiet)
+    result = export_program(program, cell, post, options, trajectory=trajectory)
+    for path in result.write(args.output):
+        if not args.quiet:
+            print(f"wrote {path}")
+    shown = [i for i in result.issues if not args.quiet or i.severity != "info"]
+    for issue in sorted(shown, key=lambda i: SEVERITY_ORDER[i.severity]):
+        print(issue)
+    counts = {s: sum(i.severity == s for i in result.issues) for s in ("error", "warning")}
+    print(f"{result.post}: {len(result.files)} file(s), {counts['error']} error(s), {counts['warning']} warning(s)")
+    return 1 if counts["error"] else 0
+
+
+def _setting(text: str) -> tuple[str, object]:
+    from olp.errors import OlpError
+
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise OlpError(f"--set {text!r}: write NAME=VALUE")
+    value = value.strip()
+    if value.lower() in ("true", "false"):
+        return name.strip(), value.lower() == "true"
+    for kind in (int, float):
+        try:
+            return name.strip(), kind(value)
+        except ValueError:
+            pass
+    return name.strip(), value
+
+
+def _plan(program, cell, quiet: bool):
+    """The planner's trajectory, or None (then the points are solved along the program)."""
+    try:
+        from olp.motion import plan
+    except ImportError:
+        return None
+    try:
+        return plan(program, cell)
+    except Exception as err:  # a program the planner rejects can still be written
+        print(f"note: planning failed ({type(err).__name__}: {err}); the points are solved along the program")
+        return None

@@ -1,0 +1,39 @@
+"""Read a controller program (KRL .src/.dat, RAPID .mod ...) into an olp program file.
+
+With --cell, tool, base and signal numbers map to the cell's names and every point gets the
+joint solution its configuration flags (S/T, cf) select. What cannot be mapped is listed with
+file:line. Exit code 1 if the import reported errors, 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", help="the controller file (.src, .mod ...)")
+    parser.add_argument("-o", "--output", required=True, metavar="PROGRAM.xml", help="the program file to write")
+    parser.add_argument("--cell", help="the cell the program runs in (folder or cell.xml)")
+    parser.add_argument("--post", help="post-processor to read with (default: by the file's suffix)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from olp.cell.io import load_cell
+    from olp.cell.model import ModelError
+    from olp.post.service import import_program
+    from olp.program.io import save_program
+    from olp.program.validate import check_program
+
+    cell = load_cell(args.cell) if args.cell else None
+    result = import_program(args.file, cell=cell, post=args.post)
+    program = result.program
+    for issue in result.issues:
+        print(issue)
+    if cell is not None:
+        try:
+            check_program(program, cell)
+        except ModelError as err:
+            print(f"warning: the program does not fit cell {cell.name!r}: {err.message}")
+    path = save_program(program, args.output)
+    print(f"wrote {path}: {len(program.instructions)} instruction(s), {len(program.points)} point(s)")
+    return 1 if result.errors else 0

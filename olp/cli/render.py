@@ -1,0 +1,54 @@
+"""Render a picture of a cell (PNG, offscreen, no display needed): robots, tools, parts and
+fixtures; with PROGRAM also its TCP path, key poses, targets, a close-up of the tool at work and
+the collisions the check finds.
+"""
+
+from __future__ import annotations
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("cell", help="cell folder or cell.xml")
+    parser.add_argument("program", nargs="?", help="program file, or a program name in CELL/programs/")
+    parser.add_argument("-o", "--output", metavar="FILE", required=True, help="PNG file to write")
+    parser.add_argument("--size", metavar="WxH", default="1280x800", help="picture size in pixels")
+
+
+def run(args) -> int:
+    from olp.errors import OlpError
+    from olp.sim.checks import check_path, plan_path
+    from olp.sim.render import render_cell
+    from olp.testing import load_cell_and_program
+
+    size = _size(args.size)
+    cell, program = load_cell_and_program(args.cell, args.program)
+    path, issues, title = None, (), cell.name
+    if program is not None:
+        title = f"{cell.name}: {program.name}"
+        try:
+            path, _ = plan_path(program, cell)
+        except OlpError as err:  # still draw the cell; say why the path is missing
+            title += f" (not planned: {err.message})"
+        if path is not None:
+            report = check_path(cell, program, path)
+            issues = report.issues
+            title += f", cycle time {report.cycle_time:.2f} s, " + (
+                "check OK" if report.ok else f"{len(report.errors)} errors")
+    picture = render_cell(cell, program, path, size=size, issues=issues, title=title)
+    try:
+        picture.save(args.output, format="PNG")
+    except (OSError, ValueError) as err:
+        raise OlpError(f"cannot write {args.output}: {err}", file=args.output) from None
+    print(f"wrote {args.output} ({size[0]}x{size[1]})")
+    return 0
+
+
+def _size(text: str) -> tuple[int, int]:
+    from olp.errors import OlpError
+
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise OlpError(f"--size {text!r} is not WxH", hint="e.g. --size 1280x800") from None
+    if not (64 <= width <= 8192 and 64 <= height <= 8192):
+        raise OlpError(f"--size {text} is outside 64..8192 pixels")
+    return width, height

@@ -1,0 +1,63 @@
+"""Simulate a program: plan it, print the cycle time and when each instruction runs, and
+optionally write the joint trace as CSV (time in s, one column per joint named by its URDF joint
+name in rad, then the TCP position in world, tcp_x_m, tcp_y_m, tcp_z_m).
+"""
+
+from __future__ import annotations
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("cell", help="cell folder or cell.xml")
+    parser.add_argument("program", help="program file, or a program name in CELL/programs/")
+    parser.add_argument("--csv", metavar="FILE", help="write the joint trace ('-' for stdout)")
+    parser.add_argument("--quiet", action="store_true", help="print only the cycle time")
+
+
+def run(args) -> int:
+    from olp.sim.checks import instruction_timing, plan_trajectory
+    from olp.sim.path import JointPath
+    from olp.testing import load_cell_and_program
+
+    cell, program = load_cell_and_program(args.cell, args.program)
+    trajectory, warnings = plan_trajectory(program, cell)
+    if args.csv:
+        _write_csv(args.csv, trajectory)
+    if args.csv == "-":
+        return 0
+    print(f"{program.name} on {cell.name}: cycle time {trajectory.duration:.3f} s")
+    if args.quiet:
+        return 0
+    rows = instruction_timing(program, JointPath.from_trajectory(trajectory, program))
+    sources = [getattr(ins, "source", None) for ins in program.instructions]
+    width = max((len(r["label"]) for r in rows), default=4)
+    print(f"  {'instruction':<{width}}  {'start s':>8}  {'time s':>7}  source")
+    for row, source in zip(rows, sources):
+        line = f"line {source.line}" if source is not None and source.line else ""
+        print(f"  {row['label']:<{width}}  {row['start']:8.3f}  {row['duration']:7.3f}  {line}")
+    for warning in warnings:
+        print(f"  warning: {warning.message}")
+    return 0
+
+
+def _write_csv(name: str, trajectory) -> None:
+    import csv
+    import io
+    import sys
+
+    from olp.errors import OlpError
+
+    names = list(trajectory.joint_names)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["time"] + names + ["tcp_x_m", "tcp_y_m", "tcp_z_m"])
+    positions = trajectory.tcp[:, :3, 3]
+    for t, q, p in zip(trajectory.t, trajectory.q, positions):
+        writer.writerow([f"{t:.6f}"] + [f"{v + 0.0:.9f}" for v in q] + [f"{v + 0.0:.9f}" for v in p])
+    if name == "-":
+        sys.stdout.write(buffer.getvalue())
+        return
+    try:
+        with open(name, "w", encoding="utf-8", newline="") as handle:
+            handle.write(buffer.getvalue())
+    except OSError as err:
+        raise OlpError(f"cannot write {name}: {err.strerror}", file=name) from None

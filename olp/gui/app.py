@@ -1,0 +1,58 @@
+"""Starting the application: display check, QApplication set-up, the main window."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+
+def display_problem() -> str | None:
+    """Why no window can open here, or None if a display is available."""
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        if os.environ.get("QT_QPA_PLATFORM", "").startswith(("offscreen", "minimal")):
+            return "QT_QPA_PLATFORM is offscreen: the 3D view needs OpenGL on a real (or Xvfb) display"
+        return "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)"
+    return None
+
+
+def application(argv=None):
+    """The QApplication (created once), styled, with OpenGL contexts shared between views."""
+    from PySide6 import QtCore, QtWidgets
+
+    app = QtWidgets.QApplication.instance()
+    if app is None:
+        QtCore.QCoreApplication.setAttribute(QtCore.Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
+        app = QtWidgets.QApplication(list(argv or sys.argv[:1]))
+        app.setApplicationName("olp")
+        app.setOrganizationName("olp")
+        from olp.gui import style
+
+        style.apply(app)
+    return app
+
+
+def main_window(doc=None, settings=None, size=None):
+    """A shown MainWindow on an open Document (or on nothing); offers crash recovery.
+    `size` (w, h) fixes the window size (screenshots, benchmarks)."""
+    from olp.gui.main_window import MainWindow
+
+    window = MainWindow(settings)
+    if size is not None:
+        window.resize(*size)
+    window.show()
+    if doc is not None:
+        window.show_document(doc)
+    else:
+        window.offer_orphan_recoveries()
+    return window
+
+
+def run(cell=None, program=None, argv=None) -> int:
+    """Open `cell`/`program` (an OlpError about them is raised before any window opens)."""
+    from olp.session import Document
+
+    doc = Document.open(cell, program) if cell is not None else None
+    app = application(argv)
+    window = main_window(doc)
+    window.raise_()
+    return app.exec()

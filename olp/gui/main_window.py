@@ -1,0 +1,788 @@
+"""The main window: menus, toolbar, status bar and docks around the 3D cell view.
+
+It wires panels to the shared DocumentHolder and SimulationDriver and turns actions into calls
+on olp.session (edits, Document, Autosaver, Settings). Dialogs that ask the user something go
+through small methods (`ask_unsaved`, `ask_restore`, `choose_*`) so tests can answer them.
+"""
+
+from __future__ import annotations
+
+import base64
+from pathlib import Path
+
+from PySide6 import QtCore, QtGui, QtWidgets
+from PySide6.QtCore import Qt
+
+from olp.errors import OlpError
+from olp.gui import style
+from olp.gui.actions import make_actions
+from olp.gui.check_panel import CheckPanel
+from olp.gui.document_holder import DocumentHolder
+from olp.gui.plots import PlotsPanel
+from olp.gui.program_editor import ProgramEditor
+from olp.gui.properties_panel import PropertiesPanel
+from olp.gui.sim_bar import SimulationBar
+from olp.gui.simulation import SimulationDriver
+from olp.gui.view3d import CellView
+from olp.program.instructions import MOVES, Ptp
+from olp.session import Autosaver, Document, Settings, edits, find_recovery, recoveries, services, target_markers
+from olp.session.scene import active_tool
+
+APP_NAME = "olp"
+AUTOSAVE_TICK_MS = 1000
+CURSOR_EVERY_S = 0.2  # plot cursor refresh while playing (the plots are raster-painted)
+CURSOR_COALESCE_MS = 50  # while scrubbing, the plots follow at most this often
+CLOCK_EVERY_S = 0.1  # the time display and slider while playing (each repaint is raster work)
+
+
+class MainWindow(QtWidgets.QMainWindow):
+    def __init__(self, settings: Settings | None = None) -> None:
+        super().__init__()
+        self.settings = settings or Settings()
+        self.setWindowTitle(APP_NAME)
+        self.setDockOptions(QtWidgets.QMainWindow.DockOption.AllowTabbedDocks
+                            | QtWidgets.QMainWindow.DockOption.AnimatedDocks)
+        self.holder = DocumentHolder(self)
+        self.simulation = SimulationDriver(self.holder, self)
+        self.autosaver: Autosaver | None = None
+        self._last_cursor = -1.0
+        self._last_clock = -1.0
+        self.actions = make_actions(self, self._handlers())
+        self._build_central()
+        self._build_docks()
+        self._build_menus()
+        self._build_toolbar()
+        self._build_status()
+        self._connect()
+        self._default_state = self.saveState()
+        self._restore_layout()
+        self._cursor_timer = QtCore.QTimer(self)
+        self._cursor_timer.setSingleShot(True)
+        self._cursor_timer.setInterval(CURSOR_COALESCE_MS)
+        self._cursor_timer.timeout.connect(self._move_cursor)
+        self._autosave_timer = QtCore.QTimer(self)
+        self._autosave_timer.timeout.connect(self._autosave_tick)
+        self._autosave_timer.start(AUTOSAVE_TICK_MS)
+        self._update_actions()
+
+    # -- building ---------------------------------------------------------------------------------
+
+    def _handlers(self) -> dict:
+        return {
+            "open": self.choose_and_open, "save": self.save, "save_as": self.save_as, "revert": self.revert,
+            "export": self.export, "quit": self.close, "undo": self.undo, "redo": self.redo,
+            "delete": self.delete_lines, "move_up": lambda: self.move_line(-1),
+            "move_down": lambda: self.move_line(1), "teach_ptp": lambda: self.teach("PTP"),
+            "teach_lin": lambda: self.teach("LIN"), "touch_up": self.touch_up,
+            "add_wait": lambda: self.add_logic("WAIT"), "add_output": lambda: self.add_logic("OUT"),
+            "add_comment": lambda: self.add_logic("COMMENT"), "play": self.play_pause,
+            "step_forward": lambda: self.simulation.playback.step_forward(),
+            "step_back": lambda: self.simulation.playback.step_backward(),
+            "to_start": lambda: self._seek_edge(start=True), "to_end": lambda: self._seek_edge(start=False),
+            "loop": self._set_loop, "replan": lambda: self.simulation.replan(), "check": self.run_checks,
+            "cancel_check": lambda: self.checks.cancel(),
+            "view_front": lambda: self.view.standard_view("front"),
+            "view_side": lambda: self.view.standard_view("side"),
+            "view_top": lambda: self.view.standard_view("top"),
+            "view_iso": lambda: self.view.standard_view("iso"), "fit_all": lambda: self.view.fit_all(),
+            "reset_layout": self.reset_layout, "help_keys": self.show_keys, "about": self.show_about,
+        }
+
+    def _build_central(self) -> None:
+        self.view = CellView()
+        self.view_widget = self.view.container(self)
+        self.sim_bar = SimulationBar(self.actions, self)
+        self.banner = QtWidgets.QLabel(self)
+        self.banner.setObjectName("bannerError")
+        self.banner.setWordWrap(True)
+        self.banner.hide()
+        central = QtWidgets.QWidget(self)
+        layout = QtWidgets.QVBoxLayout(central)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(0)
+        layout.addWidget(self.banner)
+        layout.addWidget(self.view_widget, 1)
+        layout.addWidget(self.sim_bar)
+        self.setCentralWidget(central)
+
+    def _dock(self, name: str, title: str, widget, area) -> QtWidgets.QDockWidget:
+        dock = QtWidgets.QDockWidget(title, self)
+        dock.setObjectName(name)  # saveState needs a stable name
+        dock.setWidget(widget)
+        dock.setFeatures(QtWidgets.QDockWidget.DockWidgetFeature.DockWidgetMovable
+                         | QtWidgets.QDockWidget.DockWidgetFeature.DockWidgetClosable
+                         | QtWidgets.QDockWidget.DockWidgetFeature.DockWidgetFloatable)
+        self.addDockWidget(area, dock)
+        return dock
+
+    def _build_docks(self) -> None:
+        self.editor = ProgramEditor(self.holder, self.actions, self)
+        for key in ("delete", "move_up", "move_down"):
+            self.editor.addAction(self.actions[key])
+        self.properties = PropertiesPanel(self.holder, self.show_problem, self)
+        self.plots = PlotsPanel(self)
+        self.checks = CheckPanel(self.holder, self.simulation, self)
+        left, right, bottom = (Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea,
+                               Qt.DockWidgetArea.BottomDockWidgetArea)
+        self.program_dock = self._dock("program", "Program", self.editor, left)
+        self.properties_dock = self._dock("properties", "Line Properties", self.properties, right)
+        self.plots_dock = self._dock("plots", "Plots", self.plots, bottom)
+        self.checks_dock = self._dock("checks", "Checks", self.checks, bottom)
+        self.tabifyDockWidget(self.plots_dock, self.checks_dock)
+        self.plots_dock.raise_()
+        # room for the teach pendant (issue 8): a right-hand dock tabbed with the properties
+        self.pendant_area = right
+        self._sized = False
+        self._fit_on_plan = True
+
+    def _build_menus(self) -> None:
+        a = self.actions
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        file_menu.addAction(a["open"])
+        self.recent_menu = file_menu.addMenu("Open &Recent")
+        self.cell_programs_menu = file_menu.addMenu("Programs of this &Cell")
+        file_menu.addSeparator()
+        for key in ("save", "save_as", "revert"):
+            file_menu.addAction(a[key])
+        file_menu.addSeparator()
+        file_menu.addAction(a["export"])
+        file_menu.addSeparator()
+        file_menu.addAction(a["quit"])
+        edit = bar.addMenu("&Edit")
+        for key in ("undo", "redo", None, "delete", "move_up", "move_down"):
+            edit.addSeparator() if key is None else edit.addAction(a[key])
+        program = bar.addMenu("&Program")
+        for key in ("teach_ptp", "teach_lin", "touch_up", None, "add_wait", "add_output", "add_comment",
+                    None, "replan"):
+            program.addSeparator() if key is None else program.addAction(a[key])
+        sim = bar.addMenu("&Simulation")
+        for key in ("play", "step_forward", "step_back", "to_start", "to_end", None, "loop", None,
+                    "check", "cancel_check"):
+            sim.addSeparator() if key is None else sim.addAction(a[key])
+        view = bar.addMenu("&View")
+        for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all", None):
+            view.addSeparator() if key is None else view.addAction(a[key])
+        for dock in (self.program_dock, self.properties_dock, self.plots_dock, self.checks_dock):
+            view.addAction(dock.toggleViewAction())
+        view.addSeparator()
+        view.addAction(a["reset_layout"])
+        help_menu = bar.addMenu("&Help")
+        help_menu.addAction(a["help_keys"])
+        help_menu.addAction(a["about"])
+        self.recent_menu.aboutToShow.connect(self._fill_recent)
+        self.cell_programs_menu.aboutToShow.connect(self._fill_cell_programs)
+
+    def _build_toolbar(self) -> None:
+        bar = self.addToolBar("Main")
+        bar.setObjectName("main_toolbar")
+        bar.setIconSize(QtCore.QSize(18, 18))
+        bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
+        for key in ("open", "save", None, "undo", "redo", None, "check", "export", None):
+            bar.addSeparator() if key is None else bar.addAction(self.actions[key])
+        views = QtWidgets.QToolButton(self)
+        views.setText("View")
+        views.setPopupMode(QtWidgets.QToolButton.ToolButtonPopupMode.InstantPopup)
+        menu = QtWidgets.QMenu(views)
+        for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all"):
+            menu.addAction(self.actions[key])
+        views.setMenu(menu)
+        bar.addWidget(views)
+        fit = QtWidgets.QToolButton(self)
+        fit.setDefaultAction(self.actions["fit_all"])
+        bar.addWidget(fit)
+
+    def _build_status(self) -> None:
+        status = self.statusBar()
+        self.robot_label = QtWidgets.QLabel()
+        self.pointer_label = QtWidgets.QLabel()
+        self.cycle_label = QtWidgets.QLabel()
+        self.plan_label = QtWidgets.QLabel()
+        for label in (self.robot_label, self.pointer_label, self.cycle_label, self.plan_label):
+            status.addPermanentWidget(label)
+
+    def _connect(self) -> None:
+        h, sim = self.holder, self.simulation
+        h.replaced.connect(self._on_replaced)
+        h.edited.connect(self._on_edited)
+        h.dirty_changed.connect(lambda _d: self._update_title())
+        h.saved.connect(lambda _p: self._update_title())
+        h.selection_changed.connect(self._on_selection)
+        sim.planned.connect(self._on_planned)
+        sim.planning_started.connect(lambda: self.plan_label.setText("planning…"))
+        sim.time_changed.connect(self._on_time)
+        sim.playing_changed.connect(self._on_playing)
+        self.view.target_clicked.connect(lambda line, _slot: h.select(line))
+        self.plots.time_clicked.connect(sim.playback.seek)
+        self.sim_bar.seek_requested.connect(self._scrub)
+        self.sim_bar.override_changed.connect(self._set_override)
+        self.sim_bar.rate_changed.connect(self._set_rate)
+        self.checks.issue_selected.connect(self._show_issue)
+        self.checks.checked.connect(self._on_checked)
+        self.editor.line_activated.connect(self._go_to_line)
+
+    # -- documents --------------------------------------------------------------------------------
+
+    @property
+    def doc(self) -> Document | None:
+        return self.holder.doc
+
+    def open_document(self, cell, program=None, *, offer_recovery: bool = True) -> bool:
+        """Open a cell and one of its programs; asks first if the open one has unsaved edits."""
+        if not self.maybe_keep_changes():
+            return False
+        try:
+            doc = Document.open(cell, program)
+        except OlpError as err:
+            self.show_problem(f"Cannot open: {err}")
+            return False
+        self.show_document(doc, offer_recovery=offer_recovery)
+        return True
+
+    def show_document(self, doc: Document, *, offer_recovery: bool = True) -> None:
+        """Make an already opened Document the window's one."""
+        self._install(doc)
+        if offer_recovery:
+            self._offer_recovery(doc)
+
+    def _install(self, doc: Document) -> None:
+        if self.autosaver is not None:
+            self.autosaver.close()
+        self.holder.set_document(doc)
+        self.autosaver = Autosaver(doc, interval=float(self.settings["autosave_interval_s"]))
+        if doc.path is not None:
+            self._remember(doc.cell_path, doc.path)
+
+    def _offer_recovery(self, doc: Document) -> None:
+        recovery = find_recovery(doc.path, doc.cell_path)
+        if recovery is None:
+            return
+        if self.ask_restore(recovery):
+            try:
+                doc.replace_program(recovery.load(doc.cell), "Restore autosaved program")
+            except OlpError as err:
+                self.show_problem(f"The autosaved copy cannot be read: {err}")
+                return
+            self.autosaver.write()  # the restored state is the new recovery copy
+            self.statusBar().showMessage("Restored the autosaved program; save it to keep it.", 8000)
+        recovery.discard()
+
+    def offer_orphan_recoveries(self) -> None:
+        """At start without a file: offer the newest autosave of a program never saved."""
+        for recovery in recoveries():
+            if recovery.program_path is None and self.ask_restore(recovery):
+                if self.open_document(recovery.cell_path, None, offer_recovery=False):
+                    self.doc.replace_program(recovery.load(self.doc.cell), "Restore autosaved program")
+                recovery.discard()
+                return
+
+    def ask_restore(self, recovery) -> bool:
+        when = QtCore.QDateTime.fromSecsSinceEpoch(int(recovery.saved_at)).toString("yyyy-MM-dd hh:mm:ss")
+        name = recovery.program_path.name if recovery.program_path else "an unsaved program"
+        answer = QtWidgets.QMessageBox.question(
+            self, "Recover unsaved changes",
+            f"olp did not close properly last time. An autosaved copy of {name} from {when} has "
+            "changes that were never saved.\n\nRestore it? (No discards the copy.)",
+            QtWidgets.QMessageBox.StandardButton.Yes | QtWidgets.QMessageBox.StandardButton.No,
+            QtWidgets.QMessageBox.StandardButton.Yes)
+        return answer == QtWidgets.QMessageBox.StandardButton.Yes
+
+    def ask_unsaved(self) -> str:
+        """'save', 'discard' or 'cancel'."""
+        box = QtWidgets.QMessageBox(self)
+        box.setWindowTitle("Unsaved changes")
+        box.setText(f"The program {self.doc.program.name} has unsaved changes.")
+        box.setInformativeText("Save them before closing?")
+        box.setStandardButtons(QtWidgets.QMessageBox.StandardButton.Save
+                               | QtWidgets.QMessageBox.StandardButton.Discard
+                               | QtWidgets.QMessageBox.StandardButton.Cancel)
+        box.setDefaultButton(QtWidgets.QMessageBox.StandardButton.Save)
+        answer = box.exec()
+        return {QtWidgets.QMessageBox.StandardButton.Save: "save",
+                QtWidgets.QMessageBox.StandardButton.Discard: "discard"}.get(
+            QtWidgets.QMessageBox.StandardButton(answer), "cancel")
+
+    def maybe_keep_changes(self) -> bool:
+        """True if it is fine to drop the open document (saved, discarded or clean)."""
+        doc = self.doc
+        if doc is None or not doc.dirty:
+            return True
+        answer = self.ask_unsaved()
+        if answer == "cancel":
+            return False
+        if answer == "save":
+            return self.save()
+        if self.autosaver is not None:
+            self.autosaver.discard()
+        return True
+
+    def choose_and_open(self) -> None:
+        start = str(self.doc.cell_path.parent if self.doc else Path.cwd())
+        path, _ = QtWidgets.QFileDialog.getOpenFileName(self, "Open program or cell", start,
+                                                        "olp files (*.xml);;All files (*)")
+        if path:
+            self.open_path(Path(path))
+
+    def open_path(self, path: Path) -> bool:
+        """A cell.xml opens the cell's first program; a program file opens in the cell above it."""
+        if path.name == "cell.xml" or path.is_dir():
+            return self.open_document(path)
+        for parent in list(path.parents)[:3]:
+            if (parent / "cell.xml").is_file():
+                return self.open_document(parent, path)
+        self.show_problem(f"No cell.xml found above {path}; open the cell first.")
+        return False
+
+    def save(self) -> bool:
+        if self.doc is None:
+            return False
+        if self.doc.path is None:
+            return self.save_as()
+        return self._write(None)
+
+    def save_as(self) -> bool:
+        if self.doc is None:
+            return False
+        folder = (self.doc.path.parent if self.doc.path else self.doc.cell_path.parent / "programs")
+        path = self.choose_save_path(folder / f"{self.doc.program.name}.xml")
+        return bool(path) and self._write(Path(path))
+
+    def choose_save_path(self, suggestion: Path) -> str:
+        path, _ = QtWidgets.QFileDialog.getSaveFileName(self, "Save program as", str(suggestion),
+                                                        "olp programs (*.xml)")
+        return path
+
+    def _write(self, path: Path | None) -> bool:
+        try:
+            written = self.doc.save(path)
+        except OlpError as err:
+            self.show_problem(f"Not saved: {err}")
+            return False
+        self._remember(self.doc.cell_path, written)
+        self.statusBar().showMessage(f"Saved {written}", 5000)
+        return True
+
+    def revert(self) -> None:
+        if self.doc is None or self.doc.path is None:
+            return
+        if self.doc.dirty and QtWidgets.QMessageBox.question(
+                self, "Revert", "Drop all unsaved changes?") != QtWidgets.QMessageBox.StandardButton.Yes:
+            return
+        self.doc.revert()
+
+    def _fill_recent(self) -> None:
+        self.recent_menu.clear()
+        for entry in self.settings.recent:
+            action = self.recent_menu.addAction(entry.label)
+            action.setToolTip(str(entry.program or entry.cell))
+            action.setEnabled(entry.exists)
+            action.triggered.connect(lambda _c=False, e=entry: self.open_document(e.cell, e.program))
+        if not self.settings.recent:
+            self.recent_menu.addAction("(none)").setEnabled(False)
+        else:
+            self.recent_menu.addSeparator()
+            self.recent_menu.addAction("Clear", lambda: (self.settings.clear_recent(), self._save_settings()))
+
+    def _fill_cell_programs(self) -> None:
+        from olp.session import cell_programs
+
+        self.cell_programs_menu.clear()
+        if self.doc is None:
+            return
+        for path in cell_programs(self.doc.cell):
+            action = self.cell_programs_menu.addAction(path.stem)
+            action.triggered.connect(lambda _c=False, p=path: self.open_document(self.doc.cell_path, p))
+
+    # -- editing ----------------------------------------------------------------------------------
+
+    def _edit(self, function, *args) -> None:
+        try:
+            function(*args)
+        except (ValueError, KeyError) as err:
+            self.show_problem(str(err).strip("'\""))
+
+    def undo(self) -> None:
+        if self.doc is not None:
+            self.doc.undo()
+
+    def redo(self) -> None:
+        if self.doc is not None:
+            self.doc.redo()
+
+    def _insert_at(self) -> int:
+        rows = self.editor.selected_rows()
+        return (rows[-1] + 1) if rows else len(self.doc.program.instructions)
+
+    def delete_lines(self) -> None:
+        rows = self.editor.selected_rows()
+        if self.doc is not None and rows:
+            self._edit(edits.delete, self.doc, rows)
+            self.holder.select(min(rows[0], len(self.doc.program.instructions) - 1))
+
+    def move_line(self, offset: int) -> None:
+        if self.doc is None or self.holder.selected is None:
+            return
+        new = edits.move(self.doc, self.holder.selected, offset)
+        self.holder.select(new)
+
+    def current_q(self):
+        q = self.simulation.playback.q
+        return q if q is not None else self.doc.robot.home
+
+    def teach(self, kind: str) -> None:
+        if self.doc is None:
+            return
+        index = self._insert_at()
+        try:
+            new = edits.teach_move(self.doc, index, kind, self.current_q())
+        except (ValueError, KeyError) as err:
+            self.show_problem(str(err))
+            return
+        self.holder.select(new)
+
+    def touch_up(self) -> None:
+        if self.doc is not None and self.holder.selected is not None:
+            self._edit(edits.touch_up, self.doc, self.holder.selected, self.current_q())
+
+    def add_logic(self, kind: str) -> None:
+        if self.doc is None:
+            return
+        try:
+            new = edits.insert_logic(self.doc, self._insert_at(), kind)
+        except ValueError as err:
+            self.show_problem(str(err))
+            return
+        self.holder.select(new)
+
+    # -- reacting to the document -----------------------------------------------------------------
+
+    def _on_replaced(self, doc) -> None:
+        self._fit_on_plan = True
+        if doc is not None:
+            self.view.show_document(doc)
+        self.banner.hide()
+        self.checks.update_availability()
+        if doc is not None:
+            self.robot_label.setText(f"{doc.robot.controller.display_name}  ·  cell {doc.cell.name}")
+            self.view.set_robot(doc.robot.home, active_tool(doc.program, None))
+        self._refresh_markers()
+        self._update_title()
+        self._update_actions()
+
+    def _on_edited(self, change) -> None:
+        self._refresh_markers()
+        self._update_title()
+        self._update_actions()
+        self.statusBar().showMessage(change.text, 3000)
+
+    def _refresh_markers(self) -> None:
+        doc = self.doc
+        markers = [] if doc is None else target_markers(doc.cell, doc.program, doc.placement, doc.robot)
+        self.view.set_markers(markers, self.holder.selected)
+
+    def _on_selection(self, index) -> None:
+        self._refresh_markers()
+        self._update_actions()
+        playback = self.simulation.playback
+        if index is not None and not playback.playing and playback.timeline is not None:
+            end = playback.timeline.end_of(index)
+            if end is not None and playback.instruction != index:
+                playback.seek(end)  # show the robot at the line's target, as OLP tools do
+
+    def _go_to_line(self, index: int) -> None:
+        self.simulation.playback.go_to_instruction(index)
+
+    def _on_planned(self, result) -> None:
+        doc = self.doc
+        timeline = result.timeline
+        kinds = {}
+        if doc is not None:
+            kinds = {i: "PTP" if isinstance(ins, Ptp) else "PATH"
+                     for i, ins in enumerate(doc.program.instructions) if isinstance(ins, MOVES)}
+        self.view.set_path(timeline, kinds)
+        self.plots.show_plan(result, doc)
+        self.editor.model.set_marks(result.error_instruction if result.error else None,
+                                    self.editor.model.issue_lines)
+        if result.error:
+            where = f"Line {result.error_instruction + 1}: " if result.error_instruction is not None else ""
+            more = " The robot is shown up to the line before." if result.partial else ""
+            self.banner.setText(f"<b>Planning stopped.</b> {where}{result.error}.{more}")
+            self.banner.show()
+        else:
+            self.banner.hide()
+        if timeline is None:
+            self.sim_bar.set_range(0.0, 0.0)
+            self.cycle_label.setText("cycle time –")
+            self.plan_label.setText("not planned")
+            self.view.hud_text = ""
+        else:
+            self.sim_bar.set_range(timeline.start, timeline.duration)
+            if result.preview:
+                self.cycle_label.setText(f"preview {timeline.duration:.1f} s")
+                self.cycle_label.setToolTip("olp.motion is not installed: joint interpolation, not real timing")
+                self.plan_label.setText("preview")
+            elif result.partial:
+                self.cycle_label.setText(f"to line {result.error_instruction}: {timeline.duration:.2f} s")
+                self.plan_label.setText("planning error")
+            else:
+                self.cycle_label.setText(f"cycle time {timeline.duration:.2f} s")
+                self.cycle_label.setToolTip("planned at the override shown below the view")
+                warnings = len(result.warnings)
+                self.plan_label.setText(f"planned, {warnings} warning{'s' * (warnings != 1)}" if warnings
+                                        else "planned")
+                self.plan_label.setToolTip("\n".join(str(w) for w in result.warnings[:20]))
+            self.view.hud_text = "PREVIEW (no motion planner)" if result.preview else ""
+        self._last_cursor = -1.0
+        self._on_time(self.simulation.playback.time)
+        self._update_actions()
+        if self._fit_on_plan and timeline is not None:
+            self._fit_on_plan = False
+            self.view.fit_all()
+
+    def _on_time(self, time: float) -> None:
+        playback = self.simulation.playback
+        doc = self.doc
+        if doc is None:
+            return
+        timeline = playback.timeline
+        line = playback.instruction
+        moved = line != self.editor.model.pointer
+        self.editor.model.set_pointer(line)
+        if timeline is not None:
+            self.view.set_robot(timeline.q_at(time), active_tool(doc.program, line),
+                                carried=timeline.part_matrices(time))
+            if playback.playing:
+                if abs(time - self._last_cursor) >= CURSOR_EVERY_S:
+                    self._move_cursor()
+            elif not self._cursor_timer.isActive():
+                self._cursor_timer.start()
+        if timeline is None or not playback.playing or abs(time - self._last_clock) >= CLOCK_EVERY_S:
+            self._last_clock = time
+            self.sim_bar.show_time(time)
+        if moved:
+            self.pointer_label.setText("" if line is None else f"line {line + 1} / {len(doc.program.instructions)}")
+            if playback.playing:
+                self.editor.scroll_to_pointer()
+
+    def _move_cursor(self) -> None:
+        self._last_cursor = self.simulation.playback.time
+        self.plots.set_cursor(self._last_cursor)
+
+    def _on_playing(self, playing: bool) -> None:
+        style_ = self.style()
+        self.actions["play"].setText("Pause" if playing else "Play")
+        self.actions["play"].setIcon(style_.standardIcon(
+            QtWidgets.QStyle.StandardPixmap.SP_MediaPause if playing else QtWidgets.QStyle.StandardPixmap.SP_MediaPlay))
+        if not playing:
+            self._move_cursor()
+            self.sim_bar.show_time(self.simulation.playback.time)
+
+    def _update_title(self) -> None:
+        doc = self.doc
+        name = None if doc is None else (doc.path.name if doc.path else f"{doc.program.name} (not saved)")
+        self.setWindowTitle(APP_NAME if doc is None else f"{name}[*] – {doc.cell.name} – {APP_NAME}")
+        self.setWindowModified(bool(doc and doc.dirty))
+
+    def _update_actions(self) -> None:
+        doc, a = self.doc, self.actions
+        has_doc = doc is not None
+        a["undo"].setEnabled(has_doc and doc.can_undo)
+        a["undo"].setText(f"&Undo {doc.undo_text}" if has_doc and doc.can_undo else "&Undo")
+        a["redo"].setEnabled(has_doc and doc.can_redo)
+        a["redo"].setText(f"&Redo {doc.redo_text}" if has_doc and doc.can_redo else "&Redo")
+        for key in ("save", "save_as", "teach_ptp", "teach_lin", "add_wait", "add_output", "add_comment", "replan"):
+            a[key].setEnabled(has_doc)
+        a["revert"].setEnabled(has_doc and doc.path is not None and doc.dirty)
+        selected = has_doc and self.holder.selected is not None
+        is_move = selected and isinstance(doc.program.instructions[self.holder.selected], MOVES)
+        for key in ("delete", "move_up", "move_down"):
+            a[key].setEnabled(selected)
+        a["touch_up"].setEnabled(bool(is_move))
+        planned = self.simulation.timeline is not None
+        for key in ("play", "step_forward", "step_back", "to_start", "to_end"):
+            a[key].setEnabled(planned)
+        checks = services.checks_status()
+        a["check"].setEnabled(has_doc and checks.available)
+        a["check"].setToolTip("Reach, limits, singularities, collisions (F5)" if checks.available
+                              else f"Not available yet: {checks.reason}")
+        posts = services.post_status()
+        a["export"].setEnabled(has_doc and posts.available)
+        a["export"].setToolTip("Post-process to controller code (Ctrl+E)" if posts.available
+                               else f"Not available yet: {posts.reason}")
+
+    # -- simulation ---------------------------------------------------------------------------------
+
+    def play_pause(self) -> None:
+        self.simulation.playback.toggle()
+
+    def _seek_edge(self, start: bool) -> None:
+        timeline = self.simulation.timeline
+        if timeline is not None:
+            self.simulation.playback.pause()
+            self.simulation.playback.seek(timeline.start if start else timeline.end)
+
+    def _scrub(self, time: float) -> None:
+        self.simulation.playback.pause()
+        self.simulation.playback.seek(time)
+
+    def _set_loop(self, on: bool) -> None:
+        self.simulation.playback.loop = on
+        self.settings["loop_playback"] = on
+
+    def _set_override(self, fraction: float) -> None:
+        self.simulation.set_override(fraction)
+        self.settings["override_percent"] = round(fraction * 100)
+
+    def _set_rate(self, rate: float) -> None:
+        self.simulation.playback.rate = rate
+        self.settings["playback_rate"] = rate
+
+    # -- checks and export --------------------------------------------------------------------------
+
+    def run_checks(self) -> None:
+        self.checks_dock.show()
+        self.checks_dock.raise_()
+        self.checks.run()
+
+    def _on_checked(self, outcome) -> None:
+        lines = {i.instruction for i in outcome.issues if i.instruction is not None and i.severity == "error"}
+        self.editor.model.set_marks(self.editor.model.error_line, lines)
+
+    def _show_issue(self, issue) -> None:
+        timeline = self.simulation.timeline
+        if issue is None:
+            self.view.set_issues([])
+            return
+        positions = []
+        if issue.time is not None and timeline is not None:
+            self.simulation.playback.pause()
+            self.simulation.playback.seek(issue.time)
+            positions = [timeline.tcp[timeline.sample_index(issue.time)]]
+        if issue.instruction is not None:
+            self.holder.select(issue.instruction)
+            if issue.time is not None:
+                self.simulation.playback.seek(issue.time)  # selecting a line moves the robot; the issue wins
+        self.view.set_issues(positions, issue.bodies, [x for x in issue.links if x])
+
+    def export(self, modal: bool = True) -> None:
+        if self.doc is None:
+            return
+        from olp.gui.export_dialog import ExportDialog
+
+        result = self.simulation.result
+        trajectory = result.timeline.trajectory if result is not None and result.ok else None
+        self.export_dialog = ExportDialog(self.doc, self.settings, trajectory, self)
+        if modal:
+            self.export_dialog.exec()
+            self._save_settings()
+        else:
+            self.export_dialog.show()
+
+    # -- misc -----------------------------------------------------------------------------------------
+
+    def show_problem(self, message: str) -> None:
+        self.statusBar().showMessage(message, 10000)
+
+    def show_keys(self) -> None:
+        QtWidgets.QMessageBox.information(self, "Mouse and keys", KEYS_HELP)
+
+    def show_about(self) -> None:
+        from olp import __version__
+
+        QtWidgets.QMessageBox.about(self, "About olp", f"olp {__version__}\nOffline programming and "
+                                    "teach-pendant simulation for industrial robots.")
+
+    def reset_layout(self) -> None:
+        self.restoreState(self._default_state)
+        for dock in (self.program_dock, self.properties_dock, self.plots_dock):
+            dock.show()
+        self._default_sizes()
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if not self._sized:  # dock sizes only take once the window is laid out
+            self._sized = True
+            QtCore.QTimer.singleShot(0, self._default_sizes)
+
+    def _default_sizes(self) -> None:
+        width, height = self.width(), self.height()
+        self.resizeDocks([self.program_dock, self.properties_dock],
+                         [max(540, int(width * 0.32)), max(320, int(width * 0.2))], Qt.Orientation.Horizontal)
+        self.resizeDocks([self.plots_dock], [max(250, int(height * 0.28))], Qt.Orientation.Vertical)
+        QtCore.QTimer.singleShot(0, self.view.fit_all)
+
+    def default_geometry(self) -> None:
+        """85 % of the screen, centred: room for the docks and a useful 3D view."""
+        screen = self.screen().availableGeometry()
+        self.resize(max(1100, int(screen.width() * 0.85)), max(720, int(screen.height() * 0.85)))
+        frame = self.frameGeometry()
+        frame.moveCenter(screen.center())
+        self.move(frame.topLeft())
+
+    def _restore_layout(self) -> None:
+        window = self.settings["window"] or {}
+        if not window.get("geometry"):
+            self.default_geometry()
+        try:
+            if window.get("geometry"):
+                self.restoreGeometry(QtCore.QByteArray(base64.b64decode(window["geometry"])))
+            if window.get("state"):
+                self._sized = self.restoreState(QtCore.QByteArray(base64.b64decode(window["state"])))
+        except (ValueError, TypeError):
+            pass  # a damaged entry: keep the default layout
+        self.sim_bar.override.setValue(int(self.settings["override_percent"]))
+        rate = float(self.settings["playback_rate"])
+        index = self.sim_bar.rate.findData(rate)
+        if index >= 0:
+            self.sim_bar.rate.setCurrentIndex(index)
+        self.actions["loop"].setChecked(bool(self.settings["loop_playback"]))
+        self.simulation.playback.loop = bool(self.settings["loop_playback"])
+
+    def _remember(self, cell, program) -> None:
+        """Recent files are saved at once (the layout only when the window closes)."""
+        self.settings.add_recent(cell, program)
+        try:
+            self.settings.save()
+        except OSError as err:
+            self.show_problem(f"Settings not saved: {err}")
+
+    def _save_settings(self) -> None:
+        self.settings["window"] = {
+            "geometry": base64.b64encode(bytes(self.saveGeometry())).decode("ascii"),
+            "state": base64.b64encode(bytes(self.saveState())).decode("ascii"),
+        }
+        try:
+            self.settings.save()
+        except OSError as err:
+            self.show_problem(f"Settings not saved: {err}")
+
+    def _autosave_tick(self) -> None:
+        if self.autosaver is not None:
+            try:
+                self.autosaver.tick()
+            except OSError as err:
+                self.show_problem(f"Autosave failed: {err}")
+
+    def closeEvent(self, event: QtGui.QCloseEvent) -> None:
+        if not self.maybe_keep_changes():
+            event.ignore()
+            return
+        self.simulation.playback.pause()
+        self.checks.cancel()
+        if self.autosaver is not None:
+            self.autosaver.close()
+        self._save_settings()
+        event.accept()
+
+
+KEYS_HELP = """3D view
+  left drag: orbit    right / middle drag or Shift+left: pan    wheel: zoom
+  click a target: select its line    F: fit all    Ctrl+0/1/2/3: iso / front / side / top
+
+Program
+  Ctrl+T / Ctrl+L: record a PTP / LIN at the robot's pose    Ctrl+U: touch up
+  Del: delete lines    Ctrl+Up / Ctrl+Down: move a line    Ctrl+Z / Ctrl+Y: undo / redo
+
+Simulation
+  Space: play / pause    ← →: step motion by motion    Home / End: start / end
+  F5: run the checks    Ctrl+E: export"""

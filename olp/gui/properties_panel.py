@@ -1,0 +1,156 @@
+"""The line editor: the selected line's fields (olp.session.properties) as a labelled form,
+values in mm, deg, mm/s and %. A changed value goes straight back through properties.apply;
+typing in a number merges into one undo step until the field loses focus."""
+
+from __future__ import annotations
+
+from PySide6 import QtCore, QtWidgets
+from PySide6.QtCore import Qt
+
+from olp.session import properties
+
+
+class PropertiesPanel(QtWidgets.QScrollArea):
+    def __init__(self, holder, report, parent=None) -> None:
+        super().__init__(parent)
+        self.holder = holder
+        self.report = report  # callable(message) for problems the user should see
+        self.setWidgetResizable(True)
+        self.setFrameShape(QtWidgets.QFrame.Shape.NoFrame)
+        self.setMinimumWidth(270)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self._signature = None
+        self._editors: dict[str, QtWidgets.QWidget] = {}
+        self._index: int | None = None
+        holder.selection_changed.connect(lambda _i: self.refresh())
+        holder.edited.connect(lambda _c: self.refresh())
+        holder.replaced.connect(lambda _d: self.refresh(force=True))
+        self.refresh(force=True)
+
+    # -- building -------------------------------------------------------------------------------
+
+    def refresh(self, force: bool = False) -> None:
+        doc, index = self.holder.doc, self.holder.selected
+        fields = properties.fields(doc, index) if doc is not None and index is not None else []
+        signature = (index, tuple((f.key, f.kind, f.choices, f.label) for f in fields))
+        if not force and signature == self._signature:
+            self._update_values(fields)  # same form: keep the widgets (and the focus)
+            return
+        self._signature = signature
+        self._index = index
+        self._build(fields, doc, index)
+
+    def _build(self, fields, doc, index) -> None:
+        page = QtWidgets.QWidget()
+        layout = QtWidgets.QVBoxLayout(page)
+        layout.setContentsMargins(8, 6, 8, 8)
+        layout.setSpacing(6)
+        self._editors = {}
+        if not fields:
+            hint = QtWidgets.QLabel("Select a line in the program to edit it." if doc else "Open a program.")
+            hint.setWordWrap(True)
+            hint.setStyleSheet("color: #6a7280; padding: 12px;")
+            layout.addWidget(hint)
+        else:
+            title = QtWidgets.QLabel(f"<b>Line {index + 1}</b>")
+            layout.addWidget(title)
+        group_box, form = None, None
+        for f in fields:
+            if group_box is None or group_box.title() != f.group:
+                group_box = QtWidgets.QGroupBox(f.group)
+                form = QtWidgets.QFormLayout(group_box)
+                form.setLabelAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+                form.setFieldGrowthPolicy(QtWidgets.QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
+                form.setContentsMargins(8, 10, 8, 6)
+                form.setHorizontalSpacing(10)
+                form.setVerticalSpacing(4)
+                layout.addWidget(group_box)
+            editor = self._editor(f)
+            editor.setToolTip(f.tooltip)
+            label = QtWidgets.QLabel(f.label)
+            label.setToolTip(f.tooltip)
+            form.addRow(label, editor)
+            self._editors[f.key] = editor
+        layout.addStretch(1)
+        self.setWidget(page)
+
+    def _editor(self, f) -> QtWidgets.QWidget:
+        if f.kind == "number":
+            box = QtWidgets.QDoubleSpinBox()
+            box.setRange(f.minimum, f.maximum)
+            box.setDecimals(f.decimals)
+            box.setSingleStep(f.step)
+            box.setKeyboardTracking(False)  # apply on Enter, arrows or leaving the field
+            box.setAlignment(Qt.AlignmentFlag.AlignRight)
+            if f.unit:
+                box.setSuffix(f" {f.unit}")
+            if f.special:
+                box.setSpecialValueText(f.special)
+            box.setValue(float(f.value))
+            box.valueChanged.connect(lambda value, key=f.key: self._apply(key, value))
+            box.editingFinished.connect(self._end_merge)
+            return box
+        if f.kind == "choice":
+            combo = QtWidgets.QComboBox()
+            combo.addItems([str(c) if c != "" else "(none)" for c in f.choices])
+            self._set_combo(combo, f)
+            combo.activated.connect(lambda i, key=f.key, choices=f.choices: self._apply(key, choices[i]))
+            return combo
+        if f.kind == "bool":
+            check = QtWidgets.QCheckBox("TRUE" if f.value else "FALSE")
+            check.setChecked(bool(f.value))
+            check.toggled.connect(lambda on, key=f.key: self._apply(key, on))
+            return check
+        if f.kind == "text":
+            line = QtWidgets.QLineEdit(str(f.value))
+            line.textEdited.connect(lambda text, key=f.key: self._apply(key, text))
+            line.editingFinished.connect(self._end_merge)
+            return line
+        label = QtWidgets.QLabel(f"{f.value}{' ' + f.unit if f.unit else ''}")
+        label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        label.setStyleSheet("color: #4a5260;")
+        return label
+
+    @staticmethod
+    def _set_combo(combo, f) -> None:
+        if f.value in f.choices:
+            combo.setCurrentIndex(list(f.choices).index(f.value))
+
+    def _update_values(self, fields) -> None:
+        focused = QtWidgets.QApplication.focusWidget()
+        for f in fields:
+            editor = self._editors.get(f.key)
+            if editor is None or editor is focused or editor.isAncestorOf(focused or editor):
+                continue
+            editor.blockSignals(True)
+            if isinstance(editor, QtWidgets.QDoubleSpinBox):
+                editor.setValue(float(f.value))
+            elif isinstance(editor, QtWidgets.QComboBox):
+                self._set_combo(editor, f)
+            elif isinstance(editor, QtWidgets.QCheckBox):
+                editor.setChecked(bool(f.value))
+                editor.setText("TRUE" if f.value else "FALSE")
+            elif isinstance(editor, QtWidgets.QLineEdit):
+                editor.setText(str(f.value))
+            elif isinstance(editor, QtWidgets.QLabel):
+                editor.setText(f"{f.value}{' ' + f.unit if f.unit else ''}")
+            editor.blockSignals(False)
+
+    # -- applying -------------------------------------------------------------------------------
+
+    def _apply(self, key: str, value) -> None:
+        doc, index = self.holder.doc, self._index
+        if doc is None or index is None:
+            return
+        try:
+            properties.apply(doc, index, key, value)
+        except (ValueError, KeyError) as err:
+            self.report(str(err).strip("'\""))
+            self.refresh(force=True)
+
+    def _end_merge(self) -> None:
+        if self.holder.doc is not None:
+            self.holder.doc.end_merge()
+
+    def sizeHint(self) -> QtCore.QSize:
+        return QtCore.QSize(300, 480)

@@ -1,0 +1,161 @@
+"""The cell's bodies as GL items: robot links, tools, parts and fixtures, built once per document.
+
+Per frame only `set_pose(q, tool)` runs: link matrices come from olp.session's RobotPoser and are
+handed to the items with setTransform; no mesh is rebuilt. Highlighting (a colliding body) swaps
+an item's mesh data for a tinted copy that is made once and cached.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+import pyqtgraph.opengl as gl
+
+from olp.cell.model import colour_rgba
+from olp.gui.gl_items import BLENDED
+from olp.gui.meshes import geometry_mesh, mesh_data, shape_mesh
+from olp.gui.shading import cad_shader
+from olp.session.scene import RobotPoser
+
+DEFAULT_LINK_RGBA = (0.62, 0.64, 0.67, 1.0)
+HIGHLIGHT_RGBA = np.array([0.95, 0.12, 0.10, 1.0], dtype=np.float32)
+
+
+def transform(matrix: np.ndarray) -> pg.Transform3D:
+    return pg.Transform3D(*np.asarray(matrix, dtype=float).ravel())
+
+
+class Body:
+    """One GL mesh item with its name, its normal and its highlighted look, and its bounds."""
+
+    def __init__(self, name: str, data: gl.MeshData, translucent: bool = False) -> None:
+        self.name = name
+        self.data = data
+        self._highlighted: gl.MeshData | None = None
+        self.item = gl.GLMeshItem(meshdata=data, smooth=True, shader=cad_shader(),
+                                  glOptions=BLENDED if translucent else "opaque")
+        if translucent:
+            self.item.setDepthValue(10)  # after the opaque bodies, so they show through
+        verts = data.vertexes()
+        self.local_bounds = (verts.min(axis=0), verts.max(axis=0)) if len(verts) else None
+        self.matrix = np.eye(4)
+        self.highlighted = False
+
+    def place(self, matrix: np.ndarray) -> None:
+        self.matrix = matrix
+        self.item.setTransform(transform(matrix))
+
+    def highlight(self, on: bool) -> None:
+        if on == self.highlighted:
+            return
+        if on and self._highlighted is None:
+            colours = self.data.vertexColors().copy()
+            colours[:, :3] = 0.35 * colours[:, :3] + 0.65 * HIGHLIGHT_RGBA[:3]
+            colours[:, 3] = 1.0
+            self._highlighted = gl.MeshData(vertexes=self.data.vertexes(), faces=self.data.faces(),
+                                            vertexColors=colours)
+        self.item.setMeshData(meshdata=self._highlighted if on else self.data)
+        self.highlighted = on
+
+    def world_corners(self) -> np.ndarray:
+        if self.local_bounds is None:
+            return np.zeros((0, 3))
+        lo, hi = self.local_bounds
+        corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+        return corners @ self.matrix[:3, :3].T + self.matrix[:3, 3]
+
+
+class CellBodies:
+    """All bodies of a document's cell; `items` go into the view once."""
+
+    def __init__(self, doc) -> None:
+        self.cell = doc.cell
+        self.robot_name = doc.placement.name
+        self.poser = RobotPoser(doc.robot, doc.placement.base)
+        self.links: list[tuple[int, Body]] = []  # (link index in the poser, body)
+        self.tools: dict[str, Body] = {}
+        self.parts: dict[str, Body] = {}
+        self._build_robot(doc.robot)
+        self._build_tools()
+        self._build_parts()
+        self.active_tool: str | None = None
+        self.set_pose(doc.robot.home, None)
+
+    # -- building ---------------------------------------------------------------------------------
+
+    def _build_robot(self, robot) -> None:
+        by_link: dict[int, list] = {}
+        for (link, geometry), origin in zip(self.poser.visuals, self.poser._visual_origins):
+            mesh = geometry_mesh(geometry)
+            if mesh is None:
+                continue
+            rgba = geometry.rgba or DEFAULT_LINK_RGBA
+            by_link.setdefault(link, []).append((mesh, origin, rgba))
+        for link, parts in by_link.items():
+            self.links.append((link, Body(self.poser.links[link], mesh_data(parts))))
+
+    def _build_tools(self) -> None:
+        for tool in self.cell.tools:
+            mesh = shape_mesh(tool.shape, self.cell)
+            if mesh is None:
+                continue
+            rgba = colour_rgba(tool.colour)
+            self.tools[tool.name] = Body(tool.name, mesh_data([(mesh, np.eye(4), rgba)]), rgba[3] < 1.0)
+
+    def _build_parts(self) -> None:
+        for part in self.cell.parts:
+            mesh = shape_mesh(part.shape, self.cell)
+            if mesh is None:
+                continue
+            rgba = colour_rgba(part.colour)
+            body = Body(part.name, mesh_data([(mesh, np.eye(4), rgba)]), rgba[3] < 1.0)
+            body.place(self.cell.part_pose(part.name).matrix)
+            self.parts[part.name] = body
+
+    @property
+    def bodies(self) -> list[Body]:
+        return [b for _, b in self.links] + list(self.tools.values()) + list(self.parts.values())
+
+    @property
+    def items(self) -> list:
+        return [b.item for b in self.bodies]
+
+    # -- per frame ------------------------------------------------------------------------------
+
+    def set_pose(self, q, tool: str | None, carried: dict | None = None) -> np.ndarray:
+        """Place the robot at q with `tool` on the flange (others hidden); parts in `carried`
+        (name -> world matrix) follow the gripper. Returns the flange matrix."""
+        links = self.poser.link_matrices(q)
+        for index, body in self.links:
+            body.place(links[index])
+        flange = links[self.poser.flange_index]
+        if tool != self.active_tool:
+            for name, body in self.tools.items():
+                body.item.setVisible(name == tool)
+            self.active_tool = tool
+        if tool in self.tools:
+            self.tools[tool].place(flange)
+        for name, matrix in (carried or {}).items():
+            if name in self.parts:
+                self.parts[name].place(matrix)
+        return flange
+
+    def reset_parts(self) -> None:
+        for name, body in self.parts.items():
+            body.place(self.cell.part_pose(name).matrix)
+
+    # -- highlighting -----------------------------------------------------------------------------
+
+    def highlight(self, bodies=(), links=()) -> None:
+        """Tint the named bodies: robot name (all links, or only `links` if given), tools, parts."""
+        names = set(bodies)
+        link_names = set(links)
+        for _, body in self.links:
+            on = body.name in link_names or (self.robot_name in names and not link_names)
+            body.highlight(on)
+        for name, body in list(self.tools.items()) + list(self.parts.items()):
+            body.highlight(name in names)
+
+    def world_points(self) -> np.ndarray:
+        visible = [b for b in self.bodies if b.item.visible()]
+        return np.vstack([b.world_corners() for b in visible]) if visible else np.zeros((0, 3))

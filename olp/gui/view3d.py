@@ -1,0 +1,358 @@
+"""The 3D cell view: bodies, frames, floor, the TCP path with its targets and zones, issue
+markers; CAD-style mouse control, standard views and fit-all; clicking a target selects its line.
+
+Mouse: left drag orbits, right or middle drag (or Shift + left) pans, the wheel zooms; a click
+without dragging picks the nearest target marker on screen.
+
+The view is a QOpenGLWindow in a window container, not a QOpenGLWidget: a QOpenGLWidget makes Qt
+compose the whole main window through OpenGL on every frame, which with Mesa's software renderer
+costs more than drawing the cell. It never takes keyboard focus, so the window's shortcuts work.
+"""
+
+from __future__ import annotations
+
+import atexit
+import math
+import time
+import weakref
+
+import numpy as np
+import pyqtgraph.opengl as gl
+from pyqtgraph.opengl.GLViewWidget import GLViewMixin
+from PySide6 import QtCore, QtGui, QtOpenGL, QtWidgets
+from PySide6.QtCore import Qt, Signal
+import shiboken6
+
+from olp.gui.gl_items import BLENDED, OVERLAY, GradientBackground, floor_grid, floor_item, triad_item, triad_segments
+from olp.gui.meshes import sphere_cloud
+from olp.gui.overlay import Overlay
+from olp.gui.scene_items import CellBodies, transform
+
+PICK_RADIUS_PX = 14
+CLICK_SLOP_PX = 4
+FOV_DEG = 40.0
+VIEWS = {  # name -> (elevation, azimuth) in pyqtgraph's convention (azimuth 0: camera on +x)
+    "front": (0.0, 0.0),
+    "side": (0.0, -90.0),
+    "top": (90.0, -90.0),
+    "iso": (30.0, -40.0),
+}
+PATH_RGBA = {"PTP": (0.40, 0.45, 0.55, 0.9), "PATH": (0.05, 0.35, 0.95, 1.0)}
+MARKER_RGBA = (0.10, 0.20, 0.55, 1.0)
+AUX_RGBA = (0.35, 0.55, 0.95, 1.0)
+SELECTED_RGBA = (1.0, 0.50, 0.0, 1.0)
+ISSUE_RGBA = (0.90, 0.05, 0.05, 0.95)
+ZONE_RGBA = (0.15, 0.45, 0.95, 0.16)
+
+
+_CONTAINERS: weakref.WeakSet = weakref.WeakSet()
+
+
+@atexit.register
+def _delete_containers() -> None:
+    """Delete the GL window containers while Qt still runs: left to the interpreter's final
+    clean-up, after the QApplication, destroying one crashes the process."""
+    for box in list(_CONTAINERS):
+        if shiboken6.isValid(box):
+            shiboken6.delete(box)
+
+
+class CellView(GLViewMixin, QtOpenGL.QOpenGLWindow):
+    """Renders one document's cell; call `show_document` when the document changes and put
+    `container()` into a layout."""
+
+    target_clicked = Signal(int, int)  # instruction index, target slot
+
+    def __init__(self) -> None:
+        super().__init__(rotationMethod="euler")
+        surface = QtGui.QSurfaceFormat.defaultFormat()
+        surface.setDepthBufferSize(24)  # a QOpenGLWindow has none unless asked (QOpenGLWidget has)
+        surface.setStencilBufferSize(8)
+        self.setFormat(surface)
+        self.setFlag(Qt.WindowType.WindowDoesNotAcceptFocus, True)
+        self.opts["fov"] = FOV_DEG
+        self._container: QtWidgets.QWidget | None = None
+        self.bodies: CellBodies | None = None
+        self.frames = 0  # paints so far (the benchmark counts them)
+        self.paint_seconds = 0.0
+        self._press: QtCore.QPointF | None = None
+        self._dragged = False
+        self._markers = []
+        self._selected: int | None = None
+        self._labels: list[tuple[np.ndarray, str, tuple]] = []
+        self.hud_text = ""
+        self.overlay = Overlay()
+        self._static = [GradientBackground(), self.overlay]
+        for item in self._static:
+            self.addItem(item)
+        self._dynamic: list = []
+        self._make_overlays()
+
+    def devicePixelRatioF(self) -> float:  # what GLViewMixin asks a QOpenGLWidget for
+        return float(self.devicePixelRatio())
+
+    def container(self, parent=None) -> QtWidgets.QWidget:
+        """The widget that holds this view in a layout (made once)."""
+        if self._container is None:
+            self._container = QtWidgets.QWidget.createWindowContainer(self, parent)
+            self._container.setMinimumSize(360, 260)
+            self._container.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+            self._container.cell_view = self  # screenshots paste the GL picture in from here
+            _CONTAINERS.add(self._container)
+        return self._container
+
+    # -- building -----------------------------------------------------------------------------
+
+    def _make_overlays(self) -> None:
+        self.path_item = gl.GLLinePlotItem(mode="line_strip", width=2.0, antialias=False, glOptions=BLENDED)
+        self.path_ghost = gl.GLLinePlotItem(mode="line_strip", width=1.0, antialias=False, glOptions=OVERLAY)
+        self.selected_path = gl.GLLinePlotItem(mode="line_strip", width=4.0, antialias=False,
+                                               color=SELECTED_RGBA, glOptions=OVERLAY)
+        self.marker_item = gl.GLScatterPlotItem(pxMode=True, glOptions=OVERLAY)
+        self.target_triads = gl.GLLinePlotItem(mode="lines", width=1.5, antialias=False, glOptions=BLENDED)
+        self.zone_item = gl.GLMeshItem(smooth=True, glOptions=BLENDED, computeNormals=False)
+        self.zone_item.setDepthValue(20)
+        self.issue_item = gl.GLScatterPlotItem(pxMode=True, glOptions=OVERLAY)
+        self.tcp_triad = triad_item(0.08, width=2.5, options=OVERLAY)
+        for item in (self.path_ghost, self.path_item, self.selected_path, self.target_triads, self.zone_item,
+                     self.marker_item, self.issue_item, self.tcp_triad):
+            item.setDepthValue(item.depthValue() + 30)
+            item.setVisible(False)
+            self.addItem(item)
+        self.overlays = [self.path_ghost, self.path_item, self.selected_path, self.target_triads,
+                         self.zone_item, self.marker_item, self.issue_item, self.tcp_triad]
+
+    def show_document(self, doc) -> None:
+        """Build the scene for `doc` (cell bodies, floor, frames); keeps the camera if it had one."""
+        for item in self._dynamic:
+            self.removeItem(item)
+        self._dynamic = []
+        first = self.bodies is None
+        self.bodies = CellBodies(doc)
+        extent = self._cell_extent(doc)
+        half = max(1.5, math.ceil(extent + 0.5))
+        pos, colours = floor_grid(half)
+        grid = gl.GLLinePlotItem(pos=pos, color=colours, mode="lines", width=1.0, antialias=False,
+                                 glOptions=BLENDED)
+        grid.setDepthValue(-5)
+        self._dynamic += [floor_item(half), grid]
+        frames = [np.eye(4)] + [doc.cell.frame_pose(f.name).matrix for f in doc.cell.frames]
+        pos, colours = triad_segments(np.array(frames), 0.12)
+        self._dynamic.append(gl.GLLinePlotItem(pos=pos, color=colours, mode="lines", width=2.0,
+                                               antialias=False, glOptions=BLENDED))
+        frame_labels = [(np.eye(4)[:3, 3], "world")] + [
+            (doc.cell.frame_pose(f.name).p, f.name) for f in doc.cell.frames]
+        self._frame_labels = [(p, text, (40, 50, 70)) for p, text in frame_labels]
+        self._dynamic += self.bodies.items
+        for item in self._dynamic:
+            self.addItem(item)
+        self.set_markers([], None)
+        self.set_path(None)
+        self.set_issues([])
+        if first:
+            self.standard_view("iso")
+
+    @staticmethod
+    def _cell_extent(doc) -> float:
+        points = [doc.placement.base.p] + [doc.cell.frame_pose(f.name).p for f in doc.cell.frames]
+        points += [doc.cell.part_pose(p.name).p for p in doc.cell.parts]
+        reach = doc.robot.controller.reach_m or 1.0
+        return float(max(np.max(np.abs(np.array(points)[:, :2])) + 0.3, reach + 0.3))
+
+    # -- per frame ----------------------------------------------------------------------------
+
+    def set_robot(self, q, tool: str | None, tcp_matrix: np.ndarray | None = None, carried=None) -> None:
+        if self.bodies is None:
+            return
+        flange = self.bodies.set_pose(q, tool, carried)
+        if tcp_matrix is None and tool is not None:
+            tcp_matrix = flange @ self.bodies.cell.tool(tool).tcp.matrix
+        self.tcp_triad.setTransform(transform(flange if tcp_matrix is None else tcp_matrix))
+        self.tcp_triad.setVisible(True)
+
+    # -- overlays -----------------------------------------------------------------------------
+
+    def set_path(self, timeline, kinds: dict | None = None) -> None:
+        """The planned TCP path, coloured by motion type (`kinds`: line -> 'PTP' or 'PATH')."""
+        if timeline is None or len(timeline.tcp) < 2:
+            for item in (self.path_item, self.path_ghost, self.selected_path):
+                item.setVisible(False)
+            self._timeline = None
+            return
+        self._timeline = timeline
+        kinds = kinds or {}
+        colours = np.empty((len(timeline.tcp), 4), dtype=np.float32)
+        lookup = {k: np.array(v, dtype=np.float32) for k, v in PATH_RGBA.items()}
+        for seg in timeline.segments:
+            mask = timeline.instruction == seg.instruction
+            colours[mask] = lookup[kinds.get(seg.instruction, "PTP")]
+        pos = timeline.tcp.astype(np.float32)
+        self.path_item.setData(pos=pos, color=colours)
+        ghost = colours.copy()
+        ghost[:, 3] = 0.22
+        self.path_ghost.setData(pos=pos, color=ghost)
+        self.path_item.setVisible(True)
+        self.path_ghost.setVisible(True)
+        self._update_selected_path()
+
+    def set_markers(self, markers, selected: int | None) -> None:
+        """Target markers (olp.session.scene.TargetMarker); `selected` = instruction to highlight."""
+        self._markers = list(markers)
+        self._selected = selected
+        if not self._markers:
+            for item in (self.marker_item, self.target_triads, self.zone_item):
+                item.setVisible(False)
+            self._labels = []
+            self.update()
+            return
+        pos = np.array([m.position for m in self._markers], dtype=np.float32)
+        colours = np.array([SELECTED_RGBA if m.instruction == selected else
+                            AUX_RGBA if m.auxiliary else MARKER_RGBA for m in self._markers], dtype=np.float32)
+        sizes = np.array([13.0 if m.instruction == selected else 7.0 if m.auxiliary else 9.0
+                          for m in self._markers], dtype=np.float32)
+        self.marker_item.setData(pos=pos, color=colours, size=sizes)
+        self.marker_item.setVisible(True)
+        tpos, tcol = triad_segments(np.array([m.matrix for m in self._markers]), 0.035)
+        self.target_triads.setData(pos=tpos, color=tcol)
+        self.target_triads.setVisible(True)
+        zoned = [m for m in self._markers if m.zone]
+        data = sphere_cloud(np.array([m.position for m in zoned]), np.array([m.zone for m in zoned]), ZONE_RGBA)
+        if data is not None:
+            self.zone_item.setMeshData(meshdata=data)
+        self.zone_item.setVisible(data is not None)
+        self._labels = [(m.position, m.label, (215, 100, 0)) for m in self._markers
+                        if m.instruction == selected and not m.auxiliary]
+        self._update_selected_path()
+        self.update()
+
+    def _update_selected_path(self) -> None:
+        timeline = getattr(self, "_timeline", None)
+        if timeline is None or self._selected is None:
+            self.selected_path.setVisible(False)
+            return
+        mask = timeline.instruction == self._selected
+        index = np.flatnonzero(mask)
+        if len(index) < 2:
+            self.selected_path.setVisible(False)
+            return
+        start = max(index[0] - 1, 0)  # join the highlight to the end of the move before
+        self.selected_path.setData(pos=timeline.tcp[start:index[-1] + 1].astype(np.float32))
+        self.selected_path.setVisible(True)
+
+    def set_issues(self, positions, bodies=(), links=()) -> None:
+        """Red markers at issue positions (N, 3) and the named bodies tinted."""
+        positions = np.asarray(positions, dtype=np.float32).reshape(-1, 3)
+        if len(positions):
+            self.issue_item.setData(pos=positions, color=ISSUE_RGBA, size=18.0)
+        self.issue_item.setVisible(bool(len(positions)))
+        if self.bodies is not None:
+            self.bodies.highlight(bodies, links)
+        self.update()
+
+    # -- camera -------------------------------------------------------------------------------
+
+    def standard_view(self, name: str) -> None:
+        elevation, azimuth = VIEWS[name]
+        self.setCameraPosition(elevation=elevation, azimuth=azimuth)
+        self.fit_all()
+
+    def scene_points(self) -> np.ndarray:
+        chunks = [self.bodies.world_points()] if self.bodies is not None else []
+        if self._markers:
+            chunks.append(np.array([m.position for m in self._markers]))
+        if getattr(self, "_timeline", None) is not None:
+            chunks.append(self._timeline.tcp[:: max(1, len(self._timeline.tcp) // 500)])
+        chunks = [c for c in chunks if len(c)]
+        return np.vstack(chunks) if chunks else np.zeros((1, 3))
+
+    def fit_all(self, margin: float = 1.06) -> None:
+        """Frame everything (bodies, targets, path) as tightly as the view direction allows."""
+        points = self.scene_points()
+        rotation = np.array(self.viewMatrix().data(), dtype=float).reshape(4, 4).T[:3, :3]
+        local = points @ rotation.T  # camera axes: x right, y up, z towards the viewer
+        lo, hi = local.min(axis=0), local.max(axis=0)
+        centre = (lo + hi) / 2
+        aspect = max(self.height(), 1) / max(self.width(), 1)
+        tan_h = math.tan(math.radians(self.opts["fov"]) / 2)
+        tan_v = tan_h * aspect
+        offset = local - centre
+        needed = np.maximum(np.abs(offset[:, 0]) / tan_h, np.abs(offset[:, 1]) / tan_v) + offset[:, 2]
+        distance = max(float(needed.max()) * margin, 0.3)
+        self.setCameraPosition(pos=QtGui.QVector3D(*(rotation.T @ centre)), distance=distance)
+
+    # -- mouse ----------------------------------------------------------------------------------
+
+    def mousePressEvent(self, ev) -> None:
+        self._press = ev.position()
+        self.mousePos = ev.position()
+        self._dragged = False
+
+    def mouseMoveEvent(self, ev) -> None:
+        if self._press is None:
+            return
+        pos = ev.position()
+        diff = pos - self.mousePos
+        self.mousePos = pos
+        if (pos - self._press).manhattanLength() > CLICK_SLOP_PX:
+            self._dragged = True
+        buttons = ev.buttons()
+        shift = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        if buttons & (Qt.MouseButton.RightButton | Qt.MouseButton.MiddleButton) or (
+                buttons & Qt.MouseButton.LeftButton and shift):
+            self.pan(diff.x(), diff.y(), 0, relative="view")
+        elif buttons & Qt.MouseButton.LeftButton:
+            self.orbit(-diff.x() * 0.5, diff.y() * 0.5)
+
+    def mouseReleaseEvent(self, ev) -> None:
+        if self._press is not None and not self._dragged and ev.button() == Qt.MouseButton.LeftButton:
+            hit = self.pick(ev.position().x(), ev.position().y())
+            if hit is not None:
+                self.target_clicked.emit(*hit)
+        self._press = None
+
+    def wheelEvent(self, ev) -> None:
+        delta = ev.angleDelta().y() or ev.angleDelta().x()
+        self.opts["distance"] *= 0.999 ** delta
+        self.update()
+
+    def keyPressEvent(self, ev) -> None:
+        ev.ignore()  # arrows belong to the window's step shortcuts, not to camera spinning
+
+    def keyReleaseEvent(self, ev) -> None:
+        ev.ignore()
+
+    # -- picking --------------------------------------------------------------------------------
+
+    def project(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Widget pixel coordinates (N, 2) of world points, and which are in front of the camera."""
+        w, h = max(self.width(), 1), max(self.height(), 1)
+        m = self.projectionMatrix((0, 0, w, h), (0, 0, w, h)) * self.viewMatrix()
+        matrix = np.array(m.data(), dtype=float).reshape(4, 4).T  # Qt stores column-major
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        clip = np.c_[points, np.ones(len(points))] @ matrix.T
+        front = clip[:, 3] > 1e-9
+        ndc = clip[:, :2] / np.where(front, clip[:, 3], 1.0)[:, None]
+        pixels = np.c_[(ndc[:, 0] + 1) * 0.5 * w, (1 - ndc[:, 1]) * 0.5 * h]
+        return pixels, front
+
+    def pick(self, x: float, y: float) -> tuple[int, int] | None:
+        """(instruction, slot) of the target marker nearest to pixel (x, y), if close enough."""
+        if not self._markers:
+            return None
+        pixels, front = self.project(np.array([m.position for m in self._markers]))
+        distance = np.hypot(pixels[:, 0] - x, pixels[:, 1] - y)
+        distance[~front] = np.inf
+        best = int(np.argmin(distance))
+        if distance[best] > PICK_RADIUS_PX:
+            return None
+        return self._markers[best].instruction, self._markers[best].slot
+
+    # -- painting -------------------------------------------------------------------------------
+
+    def paintGL(self) -> None:
+        started = time.perf_counter()
+        self.overlay.set_labels(list(getattr(self, "_frame_labels", [])) + self._labels)
+        self.overlay.set_hud(self.hud_text)
+        GLViewMixin.paintGL(self)
+        self.frames += 1
+        self.paint_seconds += time.perf_counter() - started  # the benchmark reports the cost per frame

@@ -1,0 +1,250 @@
+"""What every motion generator shares: the request, the planned path, and validate -> plan -> sample.
+
+A generator turns one move (a `MoveRequest`: the instruction, the joints it starts from, its
+targets resolved to TCP poses in the robot base frame) into a `MovePath`: samples along the
+path by arc length, each with joints, TCP pose and path fraction u in [0, 1]. Timing comes later
+(`olp.motion.timing`), after neighbouring paths are blended (`olp.motion.blending`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from olp.geometry import quat_slerp, quat_to_matrix, matrix_to_quat
+from olp.geometry.rotations import axis_angle_to_matrix
+from olp.motion.errors import ConfigurationChange, MotionWarning, NoIkSolution, ZeroLengthMove
+from olp.motion.options import MotionOptions
+from olp.motion.tracking import follow_path
+
+MIN_SAMPLES = 4
+MAX_SAMPLES = 20000
+ZERO_LENGTH = 1e-7  # m or rad: less than this is no motion
+
+
+@dataclass(frozen=True)
+class ResolvedTarget:
+    """A target as the planner resolved it: TCP pose (4x4) in the robot base frame; `joints` when
+    the target gave axis values; `branch` and `hint` (taught joints) when it gave them."""
+
+    tcp: np.ndarray
+    joints: np.ndarray | None = None
+    branch: object = None
+    hint: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class MoveRequest:
+    instruction: object
+    index: int
+    q_start: np.ndarray
+    tool: np.ndarray  # flange -> TCP, 4x4
+    targets: tuple[ResolvedTarget, ...]
+
+
+@dataclass(frozen=True)
+class MoveLimits:
+    """Speed limits of one move before the override: TCP speed (m/s), TCP path acceleration
+    (m/s^2), TCP rotation speed (rad/s) and fractions of the axes' velocity and acceleration."""
+
+    tcp_speed: float = math.inf
+    tcp_acceleration: float = math.inf
+    orientation_speed: float = math.inf
+    joint_velocity: float = 1.0
+    joint_acceleration: float = 1.0
+
+
+@dataclass
+class MovePath:
+    """One move solved in space: samples at path fractions u (N,) with joints q (N, n) and TCP poses
+    (N, 4, 4) in the robot base frame. `kind` is 'joint' (PTP: a straight line in joint space) or
+    'cartesian' (the TCP follows `geometry`)."""
+
+    index: int
+    instruction: object
+    kind: str
+    u: np.ndarray
+    q: np.ndarray
+    tcp: np.ndarray
+    tool: np.ndarray
+    limits: MoveLimits
+    geometry: object = None
+    warnings: list = field(default_factory=list)
+    _spline: CubicSpline | None = field(default=None, repr=False)
+
+    @property
+    def q_end(self) -> np.ndarray:
+        return self.q[-1]
+
+    @property
+    def corner(self) -> np.ndarray:
+        """The programmed end point of the TCP."""
+        return self.tcp[-1, :3, 3]
+
+    @property
+    def blends_in_space(self) -> bool:
+        """Blends with a Cartesian neighbour are made in space when the orientation is known."""
+        return self.kind == "cartesian" and getattr(self.geometry, "mode", "joint") != "joint"
+
+    def q_at(self, u) -> np.ndarray:
+        u = np.asarray(u, dtype=float)
+        if self.kind == "joint":
+            return self.q[0] + u[..., None] * (self.q[-1] - self.q[0])
+        if self._spline is None:
+            self._spline = CubicSpline(self.u, self.q, axis=0)
+        return self._spline(u)
+
+    def tangent_at(self, u: float) -> np.ndarray:
+        """Unit direction of the joint path at u (the slope over joint-space arc length)."""
+        if self.kind == "joint":
+            d = self.q[-1] - self.q[0]
+        else:
+            self.q_at(u)
+            d = self._spline(u, 1)
+        return d / np.linalg.norm(d)
+
+    def position_at(self, u, robot) -> np.ndarray:
+        """TCP positions (N, 3) at fractions u: the exact path for Cartesian moves."""
+        if self.kind == "cartesian":
+            return self.geometry.positions(u)
+        return (robot.fk_batch(np.atleast_2d(self.q_at(u))) @ self.tool)[:, :3, 3]
+
+    def tcp_at(self, u, robot) -> np.ndarray:
+        if self.blends_in_space:
+            return self.geometry.matrices(u)
+        return robot.fk_batch(np.atleast_2d(self.q_at(u))) @ self.tool
+
+
+class CartesianPath:
+    """A TCP path parametrised by the fraction u of its arc length; orientation by `mode`:
+    'slerp' (start to target, finishing with the position), 'constant' (the start orientation;
+    for arcs, constant relative to the path) or 'joint' (set by the wrist axes, not here)."""
+
+    mode = "slerp"
+    length = 0.0  # m
+    angle = 0.0  # rad, total rotation
+    turning = 0.0  # rad the path direction turns (arcs, splines): small arcs need samples too
+
+    def positions(self, u) -> np.ndarray:
+        raise NotImplementedError
+
+    def rotations(self, u) -> np.ndarray:
+        raise NotImplementedError
+
+    def matrices(self, u) -> np.ndarray:
+        u = np.atleast_1d(np.asarray(u, dtype=float))
+        out = np.zeros((len(u), 4, 4))
+        out[:, :3, :3] = self.rotations(u)
+        out[:, :3, 3] = self.positions(u)
+        out[:, 3, 3] = 1.0
+        return out
+
+    def sample_fractions(self, options: MotionOptions) -> np.ndarray:
+        n = max(self.length / options.position_step, max(self.angle, self.turning) / options.angle_step)
+        n = int(min(max(math.ceil(n) + 1, MIN_SAMPLES), MAX_SAMPLES))
+        return np.linspace(0.0, 1.0, n)
+
+
+class Orientation:
+    """Orientation along a path from R_start to R_end; 'constant' may turn about an axis with the
+    path (arcs: constant relative to the path)."""
+
+    def __init__(self, mode: str, r_start, r_end, turn_axis=None, turn_angle: float = 0.0) -> None:
+        self.mode = mode
+        self.r_start, self.r_end = np.asarray(r_start, float), np.asarray(r_end, float)
+        self.q_start, self.q_end = matrix_to_quat(self.r_start), matrix_to_quat(self.r_end)
+        self.turn_axis, self.turn_angle = turn_axis, turn_angle
+        if mode == "constant":
+            self.angle = abs(turn_angle)
+        else:
+            rel = self.r_start.T @ self.r_end
+            self.angle = float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
+
+    def __call__(self, u) -> np.ndarray:
+        u = np.atleast_1d(np.asarray(u, dtype=float))
+        if self.mode == "constant":
+            if self.turn_axis is None or self.turn_angle == 0.0:
+                return np.broadcast_to(self.r_start, (len(u), 3, 3)).copy()
+            return axis_angle_to_matrix(self.turn_axis, u * self.turn_angle) @ self.r_start
+        return quat_to_matrix(quat_slerp(self.q_start, self.q_end, u))
+
+
+class MoveGenerator:
+    """validate -> geometry -> sample. Subclasses override what differs; Cartesian moves share
+    `sample` (IK along the path)."""
+
+    kind = "cartesian"
+
+    def __init__(self, robot, options: MotionOptions | None = None) -> None:
+        self.robot = robot
+        self.options = options or MotionOptions()
+
+    def plan(self, request: MoveRequest) -> MovePath:
+        self.validate(request)
+        geometry = self.geometry(request)
+        return self.sample(request, geometry)
+
+    def validate(self, request: MoveRequest) -> None:
+        if request.q_start.shape != (self.robot.dof,):
+            raise ValueError(f"start joints need {self.robot.dof} values, got {request.q_start.shape}")
+
+    def geometry(self, request: MoveRequest) -> CartesianPath:
+        raise NotImplementedError
+
+    def limits(self, request: MoveRequest) -> MoveLimits:
+        ins = request.instruction
+        acc = ins.acceleration if ins.acceleration is not None else self.options.path_acceleration
+        return MoveLimits(ins.speed, acc, self.options.orientation_speed)
+
+    def start_pose(self, request: MoveRequest) -> np.ndarray:
+        return self.robot.fk_matrix(request.q_start) @ request.tool
+
+    def check_length(self, path: CartesianPath) -> None:
+        if path.length < ZERO_LENGTH and path.angle < ZERO_LENGTH:
+            raise ZeroLengthMove("the move ends where it starts", hint="delete it or teach a different point")
+
+    def sample(self, request: MoveRequest, path: CartesianPath) -> MovePath:
+        u = path.sample_fractions(self.options)
+        tcp = path.matrices(u)
+        wrist = None
+        if path.mode == "joint":
+            q_end = self.end_joints(request, tcp[-1])
+            wrist = request.q_start[3:] + u[:, None] * (q_end[3:] - request.q_start[3:])
+        q = follow_path(self.robot, tcp, request.tool, request.q_start, u, wrist=wrist,
+                        checks=self.options.checks)
+        if wrist is not None:
+            if np.max(np.abs(q[-1] - q_end)) > 1e-6:
+                raise ConfigurationChange("with joint-interpolated orientation the arm arrives in another "
+                                          "configuration", fraction=1.0, hint="use slerp orientation or PTP")
+            tcp = self.robot.fk_batch(q) @ request.tool
+        return MovePath(request.index, request.instruction, "cartesian", u, q, tcp, request.tool,
+                        self.limits(request), path, self.check_configuration(request, q[-1]))
+
+    def check_configuration(self, request: MoveRequest, q_end: np.ndarray) -> list[MotionWarning]:
+        """A Cartesian move keeps its configuration; a controller ignores the target's (KUKA S/T on
+        LIN and CIRC), so a target taught in another one is a warning: it arrives differently."""
+        target = request.targets[-1]
+        if getattr(request.instruction, "angle", None) is not None:
+            return []  # a CIRC with a circle angle does not end at its target
+        want = target.branch if target.branch is not None else (
+            self.robot.branch(target.joints) if target.joints is not None else None)
+        got = self.robot.branch(q_end)
+        if want is None or got == want:
+            return []
+        message = (f"the target was taught in configuration {want.shoulder}/{want.elbow}/{want.wrist}; the move "
+                   f"keeps {got.shoulder}/{got.elbow}/{got.wrist} and arrives there (use PTP to change it)")
+        return [MotionWarning("configuration_differs", message, request.index, None,
+                              getattr(request.instruction, "source", None))]
+
+    def end_joints(self, request: MoveRequest, tcp_end: np.ndarray) -> np.ndarray:
+        """Joints at the end pose on the start's configuration (for joint-interpolated orientation)."""
+        robot = self.robot
+        flange = tcp_end @ np.linalg.inv(request.tool)
+        result = robot.ik(flange, near=request.q_start, branch=robot.branch(request.q_start))
+        if not result:
+            raise NoIkSolution(f"the end pose cannot be reached in the start configuration ({result.reason})",
+                               fraction=1.0)
+        return result.best

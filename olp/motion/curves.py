@@ -1,0 +1,123 @@
+"""Curves through supporting points (lecture 10.3.4-10.3.7): cubic Hermite segments, the C2 cubic
+spline, and cubic Bezier (Bernstein) segments with the supporting-point factor tau.
+
+Pure geometry in any dimension; `olp.motion.spline` turns a curve into a TCP path.
+"""
+
+from __future__ import annotations
+
+from math import comb
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+
+def hermite_coefficients(p_start, p_target, v_start, v_target, t_e: float):
+    """Lecture 10.3.5: p(t) = a3 t^3 + a2 t^2 + a1 t + a0 from the end points and velocities."""
+    p0, p1 = np.asarray(p_start, float), np.asarray(p_target, float)
+    v0, v1 = np.asarray(v_start, float), np.asarray(v_target, float)
+    a0, a1 = p0, v0
+    a2 = 3.0 / t_e**2 * (p1 - p0) - (v1 + 2.0 * v0) / t_e
+    a3 = -2.0 / t_e**3 * (p1 - p0) + (v1 + v0) / t_e**2
+    return a0, a1, a2, a3
+
+
+def hermite_segments(points, velocities, t_e: float = 1.0) -> list[tuple[np.ndarray, ...]]:
+    """Coefficients (a0, a1, a2, a3) of the segments between consecutive points."""
+    p, v = np.asarray(points, float), np.asarray(velocities, float)
+    return [hermite_coefficients(p[k], p[k + 1], v[k], v[k + 1], t_e) for k in range(len(p) - 1)]
+
+
+class CubicCurve:
+    """The C2 cubic spline through the points, knots at the cumulative chord lengths.
+
+    'natural': zero second derivative at both ends; 'clamped': given end tangents (default: the
+    unit directions of the first and last chords, so the parameter runs at unit speed there).
+    """
+
+    def __init__(self, points, kind: str = "natural", start_tangent=None, end_tangent=None) -> None:
+        p = np.asarray(points, dtype=float)
+        chords = np.linalg.norm(np.diff(p, axis=0), axis=1)
+        self.knots = np.concatenate([[0.0], np.cumsum(chords)])
+        if kind == "natural":
+            bc = "natural"
+        elif kind == "clamped":
+            d0 = (p[1] - p[0]) / chords[0] if start_tangent is None else np.asarray(start_tangent, float)
+            d1 = (p[-1] - p[-2]) / chords[-1] if end_tangent is None else np.asarray(end_tangent, float)
+            bc = ((1, d0), (1, d1))
+        else:
+            raise ValueError(f"cubic spline kind must be 'natural' or 'clamped', not {kind!r}")
+        self._spline = CubicSpline(self.knots, p, axis=0, bc_type=bc)
+        self.t_end = float(self.knots[-1])
+
+    @property
+    def node_params(self) -> np.ndarray:
+        return self.knots
+
+    def __call__(self, t, order: int = 0) -> np.ndarray:
+        return self._spline(t, order)
+
+
+def bezier_controls(points, tau: float = 1.0) -> np.ndarray:
+    """Control points (n, 4, d) of the cubic Bezier segments through the points (lecture 10.3.7).
+
+    At an inner supporting point P_i the tangent is the chord of its neighbours,
+    m_i = (P_{i+1} - P_{i-1}) / 2. The segment arriving there gets P2 = P_i - m_i / 3; the segment
+    leaving extends that handle by the factor tau: P1 = P_i + tau (P_i - P2_before). tau = 1
+    joins the segments C1 (the Catmull-Rom spline); other values keep the tangent direction
+    only. The ends have no neighbour: their handles run along the first and last chord, a third of
+    it times tau (the lecture's end rule P1 = P0 + tau (P3 - P0), scaled so tau = 1 starts evenly).
+    """
+    p = np.asarray(points, dtype=float)
+    n = len(p) - 1
+    if n < 1:
+        raise ValueError("a Bezier spline needs at least two points")
+    ctrl = np.zeros((n, 4, p.shape[1]))
+    ctrl[:, 0], ctrl[:, 3] = p[:-1], p[1:]
+    ctrl[0, 1] = p[0] + tau * (p[1] - p[0]) / 3.0
+    ctrl[-1, 2] = p[-1] - tau * (p[-1] - p[-2]) / 3.0
+    for i in range(1, n):
+        incoming = p[i] - (p[i + 1] - p[i - 1]) / 6.0
+        ctrl[i - 1, 2] = incoming
+        ctrl[i, 1] = p[i] + tau * (p[i] - incoming)
+    return ctrl
+
+
+def bernstein(t, n: int = 3) -> np.ndarray:
+    """B_i^n(t) = C(n, i) (1 - t)^(n - i) t^i for i = 0..n; shape (..., n + 1)."""
+    t = np.asarray(t, dtype=float)[..., None]
+    i = np.arange(n + 1)
+    return np.array([comb(n, k) for k in i]) * (1.0 - t) ** (n - i) * t**i
+
+
+class BezierCurve:
+    """Cubic Bezier segments; parameter t in [0, n], segment k for t in [k, k + 1]."""
+
+    def __init__(self, points, tau: float = 1.0) -> None:
+        self.controls = bezier_controls(points, tau)
+        self.t_end = float(len(self.controls))
+
+    @property
+    def node_params(self) -> np.ndarray:
+        return np.arange(len(self.controls) + 1, dtype=float)
+
+    def __call__(self, t, order: int = 0) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        k = np.clip(np.floor(t).astype(int), 0, len(self.controls) - 1)
+        local = t - k
+        c = self.controls[k]  # (N, 4, d)
+        if order == 0:
+            return np.einsum("ni,nid->nd", bernstein(local), c)
+        if order == 1:  # derivative of a cubic Bezier: a quadratic one on the control differences
+            return 3.0 * np.einsum("ni,nid->nd", bernstein(local, 2), np.diff(c, axis=1))
+        raise ValueError("order must be 0 or 1")
+
+
+def arc_length_table(curve, per_segment: int = 64) -> tuple[np.ndarray, np.ndarray]:
+    """(parameters, cumulative chord length) on a dense grid, for reparametrising by arc length."""
+    nodes = curve.node_params
+    t = np.concatenate([np.linspace(a, b, per_segment, endpoint=False) for a, b in zip(nodes[:-1], nodes[1:])]
+                       + [[nodes[-1]]])
+    pts = curve(t)
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    return t, s

@@ -1,0 +1,119 @@
+"""Kinematics over many joint vectors at once, for following paths sample by sample.
+
+`olp.robot` answers one joint vector at a time (and has a batched FK); a path of a few hundred
+samples needs the joint frames, the TCP Jacobian and the singularity measures for all of them
+without a Python loop per sample. The measures mirror `Robot.singularity`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class _Prepared:
+    """The chain's constant parts folded for fast batches: joint i turns by
+    F_i R_i(q) = A0 + sin(q) A1 + (1 - cos(q)) A2 (Rodrigues with the fixed rotation in front)."""
+
+    def __init__(self, chain) -> None:
+        self.chain = chain
+        self.steps = []
+        for joint, fixed in zip(chain.joints, chain.fixed):
+            f = fixed[:3, :3]
+            x, y, z = joint.axis
+            k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+            self.steps.append((fixed[:3, 3].copy(), f @ joint.axis, joint.type == "prismatic", f, f @ k, f @ k @ k))
+        self.end_rot, self.end_pos = chain.end[:3, :3].copy(), chain.end[:3, 3].copy()
+
+
+_PREPARED: dict[int, _Prepared] = {}
+
+
+def _prepared(chain) -> _Prepared:
+    found = _PREPARED.get(id(chain))
+    if found is None or found.chain is not chain:
+        found = _PREPARED[id(chain)] = _Prepared(chain)
+    return found
+
+
+def joint_frames(chain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joint origins (N, n, 3), joint axes (N, n, 3) in the base frame and flange poses (N, 4, 4)."""
+    q = np.asarray(q, dtype=float)
+    prep = _prepared(chain)
+    n_samples = q.shape[0]
+    rot = np.tile(np.eye(3), (n_samples, 1, 1))
+    pos = np.zeros((n_samples, 3))
+    origins = np.empty((n_samples, chain.dof, 3))
+    axes = np.empty((n_samples, chain.dof, 3))
+    sin, one_minus_cos = np.sin(q)[:, :, None, None], (1.0 - np.cos(q))[:, :, None, None]
+    for i, (offset, axis, prismatic, a0, a1, a2) in enumerate(prep.steps):
+        rows = rot.reshape(-1, 3)  # (N, 3, 3) @ constant 3x3 as one (3N, 3) product: far faster
+        pos = pos + rot @ offset
+        origins[:, i] = pos
+        axes[:, i] = rot @ axis
+        if prismatic:
+            rot = (rows @ a0).reshape(n_samples, 3, 3)
+            pos = pos + axes[:, i] * q[:, i : i + 1]
+        else:
+            rot = ((rows @ a0).reshape(n_samples, 3, 3) + sin[:, i] * (rows @ a1).reshape(n_samples, 3, 3)
+                   + one_minus_cos[:, i] * (rows @ a2).reshape(n_samples, 3, 3))
+    flange = np.zeros((n_samples, 4, 4))
+    flange[:, :3, :3] = rot @ prep.end_rot
+    flange[:, :3, 3] = pos + rot @ prep.end_pos
+    flange[:, 3, 3] = 1.0
+    return origins, axes, flange
+
+
+def _cross(a, b):
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
+def tcp_jacobian(chain, q: np.ndarray, tool: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """TCP poses (N, 4, 4) and geometric Jacobians (N, 6, n) of the TCP point (rows v, w)."""
+    origins, axes, flange = joint_frames(chain, q)
+    tcp = flange @ tool
+    revolute = np.array([j.type != "prismatic" for j in chain.joints])
+    linear = np.where(revolute[None, :, None], _cross(axes, tcp[:, None, :3, 3] - origins), axes)
+    angular = axes * revolute[None, :, None]
+    return tcp, np.concatenate([linear, angular], axis=2).transpose(0, 2, 1)
+
+
+def wrist_angle(robot, q: np.ndarray) -> np.ndarray:
+    """Angle between axes 4 and 6 folded to [0, pi/2] (0 = wrist singular), for (N, n) joints.
+
+    It depends on q5 alone: axis 4 is the rotation axis of q4, so a4 . a6 = e4^T F5 R5(q5) F6 e6.
+    """
+    chain = robot.chain
+    if chain.dof < 6:
+        return np.full(len(q), np.inf)
+    e4 = chain.joints[3].axis @ chain.fixed[4][:3, :3]  # row vector e4^T F5
+    b = chain.fixed[5][:3, :3] @ chain.joints[5].axis
+    k = chain.joints[4].axis
+    c, s = np.cos(q[:, 4]), np.sin(q[:, 4])
+    # Rodrigues: R5 b = b c + (k x b) s + k (k . b)(1 - c)
+    dot = (e4 @ b) * c + (e4 @ np.cross(k, b)) * s + (e4 @ k) * (k @ b) * (1 - c)
+    return np.arccos(np.clip(np.abs(dot), 0.0, 1.0))
+
+
+def singularity_measures(robot, q: np.ndarray) -> dict[str, np.ndarray]:
+    """wrist (rad), shoulder (m), elbow (rad) for (N, n) joints, as `Robot.singularity` defines them."""
+    q = np.asarray(q, dtype=float)
+    origins, axes, flange = joint_frames(robot.chain, q)
+    if robot.opw is not None:
+        centre = flange[:, :3, 3] + flange[:, :3, :3] @ robot.opw.wrist_in_flange
+    else:  # as Robot.singularity: the origin of joint 5 stands in for the wrist centre
+        centre = origins[:, 4] if robot.dof >= 5 else flange[:, :3, 3]
+    d1 = axes[:, 0] / np.linalg.norm(axes[:, 0], axis=1, keepdims=True)
+    off = centre - origins[:, 0]
+    shoulder = np.linalg.norm(off - np.sum(off * d1, axis=1, keepdims=True) * d1, axis=1)
+    if robot.opw is not None:
+        v = -robot.opw.s3 * q[:, 2] - robot.opw.elbow_stretched
+        elbow = np.abs(np.remainder(v + np.pi, 2 * np.pi) - np.pi)
+        elbow = np.minimum(elbow, np.pi - elbow)
+    else:
+        upper = origins[:, 2] - origins[:, 1]
+        fore = centre - origins[:, 2]
+        cos = np.sum(upper * fore, axis=1) / (np.linalg.norm(upper, axis=1) * np.linalg.norm(fore, axis=1))
+        elbow = np.arccos(np.clip(np.abs(cos), 0.0, 1.0))
+    return {"wrist": wrist_angle(robot, q), "shoulder": shoulder, "elbow": elbow}

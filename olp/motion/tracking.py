@@ -1,0 +1,218 @@
+"""Inverse kinematics along a Cartesian path: one joint vector per path sample, on one branch.
+
+Each sample takes the solution nearest to the previous one. Arms with a closed form get all
+eight branches of every sample at once (`Robot.ik_batch`) and keep the branch of the start;
+the others (and the joint-interpolated orientation mode, which fixes the wrist axes) follow the
+path by Newton steps: sequentially over coarse nodes, then all samples at once from the
+interpolated nodes. Then the path is checked, and the earliest problem raises a typed error:
+out of reach, a singularity (wrist, shoulder, elbow), a jump between neighbouring samples, a
+change of configuration, a joint limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from olp.geometry.rotations import matrix_to_rotvec
+from olp.motion.errors import (
+    ConfigurationChange,
+    JointLimitViolated,
+    MotionError,
+    NoIkSolution,
+    SingularityOnPath,
+)
+from olp.motion.kinematics import singularity_measures, tcp_jacobian
+
+NEWTON_TOL = 1e-10  # m and rad: the accuracy the closed form gives, so both routes agree
+NODE_STRIDE = 6  # samples between sequentially solved nodes (samples are a few mm apart)
+NODE_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class PathChecks:
+    """How close to a singularity a Cartesian path may come, and the largest joint step (rad)
+    between neighbouring samples before it counts as a jump."""
+
+    wrist: float = math.radians(1.0)
+    shoulder: float = 0.01
+    elbow: float = math.radians(1.0)
+    max_step: float = 0.15
+
+
+def _wrap(a):
+    return np.remainder(a + np.pi, 2 * np.pi) - np.pi
+
+
+def follow_path(robot, tcp, tool, q_start, u, *, wrist=None, checks: PathChecks = PathChecks()) -> np.ndarray:
+    """Joint vectors (N, n) putting the TCP (tool: flange -> TCP, 4x4) on the poses `tcp` (N, 4, 4).
+
+    `u` (N,) is the path fraction of each sample (for error messages). With `wrist` (N, n - 3)
+    the last axes are prescribed and only the TCP position is followed.
+    """
+    tcp = np.asarray(tcp, dtype=float)
+    q_start = np.asarray(q_start, dtype=float)
+    if wrist is None and robot.opw is not None:
+        q, problems = _follow_closed_form(robot, tcp @ np.linalg.inv(tool), q_start)
+    else:
+        q, problems = _follow_newton(robot, tcp, tool, q_start, wrist)
+    problems += _check(robot, q, checks)
+    if problems:
+        index, _, error = min(problems, key=lambda p: (p[0], p[1]))
+        error.fraction = float(u[index])
+        error.details["sample"] = int(index)
+        raise error
+    return q
+
+
+# -- closed form ------------------------------------------------------------------------------
+
+
+def _follow_closed_form(robot, flange, q_start):
+    sols, _ = robot.ik_batch(flange)  # (N, 8, n), wrapped; NaN where out of reach
+    reach = ~np.isnan(sols[..., 0])
+    start = np.where(reach[0], np.linalg.norm(_wrap(sols[0] - q_start), axis=1), np.inf)
+    if not np.isfinite(start).any():
+        return np.repeat(q_start[None], len(flange), 0), [(0, 0, NoIkSolution("the start pose is out of reach"))]
+    b = int(np.argmin(start))
+    track = sols[:, b]
+    problems = []
+    lost = np.flatnonzero(~reach[:, b])
+    if lost.size:
+        i = int(lost[0])
+        others = reach[i].any()
+        message = ("the path leaves the workspace of the start configuration" if others
+                   else "the path leaves the robot's reach")
+        problems.append((i, 0, NoIkSolution(message, hint="move the points closer or use PTP")))
+        track = np.where(reach[:, b, None], track, np.nan)
+        track[i:] = track[i - 1] if i > 0 else q_start
+    steps = _wrap(np.diff(np.vstack([q_start, track]), axis=0))
+    q = q_start + np.cumsum(steps, axis=0)
+    # nearest solution to the previous sample on another branch: a configuration change
+    prev = np.vstack([q_start, q[:-1]])
+    dist = np.linalg.norm(_wrap(sols - prev[:, None]), axis=2)
+    dist = np.where(reach, dist, np.inf)
+    own = np.linalg.norm(q - prev, axis=1)
+    other = np.delete(dist, b, axis=1).min(axis=1)
+    flips = np.flatnonzero(other < own - 1e-9)
+    if flips.size:
+        i = int(flips[0])
+        b2 = int(np.argmin(dist[i]))
+        message = (f"the nearest solution changes configuration from {_describe(robot, q[i])} "
+                   f"to {_describe(robot, sols[i, b2])}")
+        problems.append((i, 3, ConfigurationChange(message, hint="a LIN or CIRC keeps its configuration; use PTP")))
+    return q, problems
+
+
+def _describe(robot, q) -> str:
+    branch = robot.branch(q)
+    return f"{branch.shoulder}/{branch.elbow}/{branch.wrist}"
+
+
+# -- Newton -----------------------------------------------------------------------------------
+
+
+def _newton(chain, target, tool, q, wrist, iterations, tol=NEWTON_TOL):
+    """Damped Newton steps for all samples at once; returns q and which samples converged."""
+    q = q.copy()
+    free = chain.dof if wrist is None else 3
+    ok = np.zeros(len(q), dtype=bool)
+    for _ in range(iterations):
+        if wrist is not None:
+            q[:, 3:] = wrist
+        tcp, jac = tcp_jacobian(chain, q, tool)
+        err = target[:, :3, 3] - tcp[:, :3, 3]
+        if wrist is None:
+            rot_err = matrix_to_rotvec(target[:, :3, :3] @ np.swapaxes(tcp[:, :3, :3], 1, 2))
+            err = np.concatenate([err, rot_err.reshape(-1, 3)], axis=1)
+            jac = jac[:, :, :free]
+        else:
+            jac = jac[:, :3, :free]
+        ok = np.max(np.abs(err), axis=1) < tol
+        if ok.all():
+            break
+        m = err.shape[1]
+        jjt = jac @ np.swapaxes(jac, 1, 2) + 1e-12 * np.eye(m)
+        step = np.einsum("nmk,nm->nk", jac, np.linalg.solve(jjt, err[..., None])[..., 0])
+        norm = np.linalg.norm(step, axis=1, keepdims=True)
+        step *= np.minimum(1.0, 0.5 / np.maximum(norm, 1e-300))
+        q[~ok, :free] += step[~ok]
+    return q, ok
+
+
+def _follow_newton(robot, tcp, tool, q_start, wrist):
+    chain = robot.chain
+    n = len(tcp)
+    nodes = sorted(set(range(0, n, NODE_STRIDE)) | {n - 1})
+    q_nodes, prev, before = [], q_start, None
+    for k in nodes:
+        guess = prev if before is None else prev + (prev - before)  # straight-line predictor
+        w = None if wrist is None else wrist[k : k + 1]
+        # nodes only seed the batch below, so a rough solution will do
+        solved, ok = _newton(chain, tcp[k : k + 1], tool, guess[None].copy(), w, 4, NODE_TOL)
+        if not ok[0]:
+            solved, ok = _newton(chain, tcp[k : k + 1], tool, prev[None].copy(), w, 60, NODE_TOL)
+        if not ok[0]:
+            q = np.repeat(q_start[None], n, 0)
+            return q, [(k, 0, NoIkSolution("no inverse kinematics solution near the previous path point"))]
+        before, prev = prev, solved[0]
+        q_nodes.append(prev)
+    q_nodes = np.array(q_nodes)
+    idx = np.arange(n)
+    guess = np.column_stack([np.interp(idx, nodes, q_nodes[:, j]) for j in range(chain.dof)])
+    q, ok = _newton(chain, tcp, tool, guess, wrist, 8)
+    problems = []
+    if not ok.all():
+        i = int(np.flatnonzero(~ok)[0])
+        # after a singularity found at the same sample: Newton stalls at singularities
+        problems.append((i, 1.5, NoIkSolution("inverse kinematics did not converge on the path")))
+    branches = [robot.branch(q_nodes[i]) for i in range(len(nodes))]
+    for i in range(1, len(nodes)):
+        if branches[i] != branches[0]:
+            message = f"the configuration changes from {_describe(robot, q_nodes[0])} to {_describe(robot, q_nodes[i])}"
+            problems.append((nodes[i], 3, ConfigurationChange(message, hint="a LIN or CIRC keeps its configuration; use PTP")))
+            break
+    return q, problems
+
+
+# -- checks -----------------------------------------------------------------------------------
+
+
+def _check(robot, q, checks: PathChecks) -> list[tuple[int, int, MotionError]]:
+    problems = []
+    measures = singularity_measures(robot, q)
+    for kind, tol, unit in (("wrist", checks.wrist, "deg"), ("shoulder", checks.shoulder, "mm"),
+                            ("elbow", checks.elbow, "deg")):
+        close = np.flatnonzero(measures[kind] < tol)
+        if close.size:
+            i = int(close[0])
+            value = measures[kind][i] * (1000.0 if unit == "mm" else 180.0 / math.pi)
+            problems.append((i, 1, SingularityOnPath(
+                f"the path passes through a {kind} singularity ({kind} measure {value:.2f} {unit})",
+                hint="move the points away from the singularity, change the orientation, or use PTP",
+                details={"singularity": kind})))
+            break
+    steps = np.abs(np.diff(q, axis=0))
+    jumps = np.flatnonzero(steps.max(axis=1) > checks.max_step)
+    if jumps.size:
+        i = int(jumps[0]) + 1
+        axis = int(np.argmax(steps[i - 1]))
+        nearest = min(("wrist", "shoulder", "elbow"),
+                      key=lambda k: measures[k][i] / getattr(checks, k))
+        problems.append((i, 2, SingularityOnPath(
+            f"axis {robot.axis_names[axis]} would jump by {math.degrees(steps[i - 1, axis]):.1f} deg "
+            f"between neighbouring path points (close to the {nearest} singularity)",
+            hint="move the points away from the singularity or use PTP", details={"singularity": nearest})))
+    low, high = q < robot.lower - 1e-9, q > robot.upper + 1e-9
+    bad = np.flatnonzero((low | high).any(axis=1))
+    if bad.size:
+        i = int(bad[0])
+        axis = int(np.flatnonzero(low[i] | high[i])[0])
+        limit = robot.lower[axis] if low[i, axis] else robot.upper[axis]
+        problems.append((i, 4, JointLimitViolated(
+            f"axis {robot.axis_names[axis]} reaches {math.degrees(q[i, axis]):.1f} deg, beyond its limit "
+            f"{math.degrees(limit):.1f} deg", hint="re-teach the points or turn the tool",
+            details={"axis": axis})))
+    return problems

@@ -1,0 +1,136 @@
+"""`Trajectory`: the planned motion of a program, sampled in time.
+
+Arrays over samples: t (s), joints q, qd, qdd (rad, rad/s, rad/s^2), TCP poses in world (N, 4, 4)
+and the index of the instruction each sample belongs to (a blend belongs to the move it leads
+into, as a controller's program pointer moves on when the blend starts). `segments` give each
+instruction's start and end time, `events` the outputs, inputs, gripper actions and comments
+with their times, `warnings` what planning had to work around. `duration` is the cycle time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from olp.geometry import Pose, matrix_to_quat
+from olp.motion.errors import MotionWarning
+
+
+@dataclass(frozen=True)
+class Segment:
+    """Instruction `instruction` runs from `start` to `end` (s); `kind` is its keyword."""
+
+    instruction: int
+    kind: str
+    start: float
+    end: float
+    source: object = None
+
+    @property
+    def duration(self) -> float:
+        return self.end - self.start
+
+
+@dataclass(frozen=True)
+class Event:
+    """A zero-duration instruction (output, input wait, gripper, comment) at `time`."""
+
+    time: float
+    instruction: int
+    kind: str
+    item: object = None
+
+
+@dataclass
+class Trajectory:
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tcp: np.ndarray
+    instruction: np.ndarray
+    segments: list[Segment] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    warnings: list[MotionWarning] = field(default_factory=list)
+    tcp_velocity: np.ndarray | None = None  # (N, 3) m/s in world, J(q) qd of the TCP point
+    joint_names: tuple[str, ...] = ()
+    base: Pose = field(default_factory=Pose)
+    robot: str = ""
+
+    # -- summary -------------------------------------------------------------------------------
+
+    @property
+    def duration(self) -> float:
+        """Cycle time (s)."""
+        return float(self.t[-1] - self.t[0]) if len(self.t) else 0.0
+
+    @property
+    def tcp_positions(self) -> np.ndarray:
+        return self.tcp[:, :3, 3]
+
+    @property
+    def tcp_quaternions(self) -> np.ndarray:
+        """(w, x, y, z) per sample."""
+        return matrix_to_quat(self.tcp[:, :3, :3])
+
+    @property
+    def tcp_speed(self) -> np.ndarray:
+        """|TCP velocity| (m/s); by differences of the positions if no velocity was stored."""
+        v = self.tcp_velocity
+        if v is None:
+            v = np.gradient(self.tcp_positions, self.t, axis=0) if len(self.t) > 1 else np.zeros((len(self.t), 3))
+        return np.linalg.norm(v, axis=1)
+
+    @property
+    def qddd(self) -> np.ndarray:
+        """Joint jerk by differences of qdd (large where the acceleration steps)."""
+        if len(self.t) < 2:
+            return np.zeros_like(self.q)
+        return np.gradient(self.qdd, self.t, axis=0)
+
+    @property
+    def max_jerk(self) -> np.ndarray:
+        """Largest |jerk| per axis (rad/s^3)."""
+        return np.abs(self.qddd).max(axis=0) if len(self.t) else np.zeros(len(self.joint_names))
+
+    def segment(self, instruction: int) -> Segment:
+        for seg in self.segments:
+            if seg.instruction == instruction:
+                return seg
+        raise KeyError(f"instruction {instruction} has no segment in this trajectory")
+
+    # -- access ----------------------------------------------------------------------------------
+
+    def sample(self, time) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """q, qd, qdd at `time` (scalar or array): cubic Hermite in q, linear in qd and qdd."""
+        time = np.asarray(time, dtype=float)
+        scalar = time.ndim == 0
+        tt = np.clip(np.atleast_1d(time), self.t[0], self.t[-1])
+        i = np.clip(np.searchsorted(self.t, tt, side="right") - 1, 0, len(self.t) - 2)
+        h = self.t[i + 1] - self.t[i]
+        x = ((tt - self.t[i]) / h)[:, None]
+        h = h[:, None]
+        q0, q1, v0, v1 = self.q[i], self.q[i + 1], self.qd[i], self.qd[i + 1]
+        h00, h10 = 2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x
+        h01, h11 = -2 * x**3 + 3 * x**2, x**3 - x**2
+        q = h00 * q0 + h10 * h * v0 + h01 * q1 + h11 * h * v1
+        qd = (1 - x) * v0 + x * v1
+        qdd = (1 - x) * self.qdd[i] + x * self.qdd[i + 1]
+        return (q[0], qd[0], qdd[0]) if scalar else (q, qd, qdd)
+
+    def window(self, start: float, end: float) -> Trajectory:
+        """The samples with start <= t <= end (times kept as they are)."""
+        keep = (self.t >= start - 1e-12) & (self.t <= end + 1e-12)
+        return replace(
+            self, t=self.t[keep], q=self.q[keep], qd=self.qd[keep], qdd=self.qdd[keep], tcp=self.tcp[keep],
+            tcp_velocity=None if self.tcp_velocity is None else self.tcp_velocity[keep],
+            instruction=self.instruction[keep],
+            segments=[s for s in self.segments if s.end >= start and s.start <= end],
+            events=[e for e in self.events if start <= e.time <= end],
+            warnings=list(self.warnings))
+
+    def at_instruction(self, index: int) -> Trajectory:
+        """The part of the trajectory that instruction `index` runs (blend into it included)."""
+        seg = self.segment(index)
+        return self.window(seg.start, seg.end)

@@ -1,0 +1,192 @@
+"""The post-processor plugin API: what a plugin declares, what it is given and what it returns.
+
+A plugin subclasses `PostProcessor` (or just provides the same attributes and methods) and is
+registered under the entry-point group `olp.postprocessors`. Problems are collected as `Issue`s,
+never raised: a post-processor that cannot express an instruction says so and carries on, so the
+user sees every problem at once. Bad arguments (an unknown style, a template naming a field that
+does not exist) raise ValueError at once.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, Mapping
+
+from olp.errors import OlpError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from olp.cell.model import Cell
+    from olp.program.instructions import SourceLocation
+    from olp.program.program import Program
+
+Severity = Literal["error", "warning", "info"]
+SEVERITIES = ("error", "warning", "info")
+
+
+@dataclass(frozen=True)
+class Issue:
+    """One problem. `instruction` indexes the program's instructions; `source` is file:line."""
+
+    severity: Severity
+    kind: str  # short and stable, for scripts: "not-expressible", "unreachable", "renamed", ...
+    message: str
+    instruction: int | None = None
+    source: "SourceLocation | None" = None
+    details: Mapping[str, Any] = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.severity not in SEVERITIES:
+            raise ValueError(f"severity must be one of {SEVERITIES}, not {self.severity!r}")
+
+    def __str__(self) -> str:
+        where = f"{self.source}: " if self.source is not None and str(self.source) else ""
+        return f"{where}{self.severity}: {self.message}"
+
+
+def errors(issues) -> list[Issue]:
+    return [i for i in issues if i.severity == "error"]
+
+
+@dataclass(frozen=True)
+class ExportOptions:
+    """How to write a program. `settings` are the plugin's own (see its `settings` docs);
+    `templates` replace the plugin's default templates by name (see its `templates`)."""
+
+    style: str | None = None  # None: the plugin's default style
+    templates: Mapping[str, str] = field(default_factory=dict)
+    max_moves_per_part: int | None = None  # None: the plugin's default limit
+    settings: Mapping[str, Any] = field(default_factory=dict)
+    verify: bool = True  # re-import and re-solve the written text (olp.post.fidelity)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "templates", dict(self.templates))
+        object.__setattr__(self, "settings", dict(self.settings))
+        if self.max_moves_per_part is not None and (
+            not isinstance(self.max_moves_per_part, int) or self.max_moves_per_part < 1
+        ):
+            raise ValueError(f"max_moves_per_part must be a positive integer, not {self.max_moves_per_part!r}")
+
+    @classmethod
+    def from_toml(cls, path: str | Path, **overrides) -> ExportOptions:
+        """Options from a TOML file: top-level style, max_moves_per_part, verify; tables
+        [templates] (name = text) and [settings]. Keyword overrides win over the file."""
+        path = Path(path)
+        try:
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
+        except OSError as err:
+            raise OlpError(f"cannot read options: {err.strerror}", file=path) from None
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+            raise OlpError(f"not a valid TOML file: {err}", file=path) from None
+        known = {"style", "templates", "max_moves_per_part", "settings", "verify"}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise OlpError(
+                f"unknown option {unknown[0]!r}", file=path, hint=f"use: {', '.join(sorted(known))}"
+            )
+        data.update({k: v for k, v in overrides.items() if v is not None})
+        try:
+            return cls(**data)
+        except (TypeError, ValueError) as err:
+            raise OlpError(str(err), file=path) from None
+
+
+@dataclass
+class PostResult:
+    """The files of an exported program: name -> text (lines end with '\\n'), plus issues.
+    `main` is the file a controller starts (and an importer reads first)."""
+
+    post: str
+    files: dict[str, str]
+    main: str
+    issues: list[Issue] = field(default_factory=list)
+    encoding: str = "utf-8"
+    newline: str = "\n"
+    solution: Any = field(default=None, repr=False)  # olp.post.solve.Solution the export used, if any
+
+    @property
+    def errors(self) -> list[Issue]:
+        return errors(self.issues)
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+    def write(self, folder: str | Path) -> list[Path]:
+        """Write every file into `folder` (created), in the controller's encoding and line ends."""
+        folder = Path(folder)
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            written = []
+            for name, text in self.files.items():
+                path = folder / name
+                data = text.replace("\n", self.newline).encode(self.encoding, errors="replace")
+                path.write_bytes(data)
+                written.append(path)
+        except OSError as err:
+            raise OlpError(f"cannot write: {err.strerror}", file=err.filename or folder) from None
+        return written
+
+
+@dataclass
+class ImportResult:
+    program: "Program"
+    issues: list[Issue] = field(default_factory=list)
+
+    @property
+    def errors(self) -> list[Issue]:
+        return errors(self.issues)
+
+
+class PostProcessor:
+    """Base of the plugins. Class attributes declare the plugin; methods do the work.
+
+    export() and check() must not raise for anything a program can contain: what the target
+    language cannot say becomes an Issue. import_() accepts a file path or the `files` mapping
+    of a PostResult and reports what it cannot map with file:line.
+    """
+
+    name: ClassVar[str] = ""
+    vendor: ClassVar[str] = ""
+    language: ClassVar[str] = ""
+    description: ClassVar[str] = ""
+    suffixes: ClassVar[tuple[str, ...]] = ()
+    styles: ClassVar[tuple[str, ...]] = ("default",)
+    default_max_moves_per_part: ClassVar[int] = 1000
+    encoding: ClassVar[str] = "utf-8"
+    newline: ClassVar[str] = "\n"
+    templates: ClassVar[Mapping[str, str]] = {}  # name -> default string.Template text
+    settings: ClassVar[Mapping[str, Any]] = {}  # name -> default value
+
+    def check(self, program: "Program", cell: "Cell", options: ExportOptions | None = None) -> list[Issue]:
+        return []
+
+    def export(
+        self, program: "Program", cell: "Cell", options: ExportOptions | None = None, *, trajectory=None
+    ) -> PostResult:
+        raise NotImplementedError
+
+    def import_(self, source, *, cell: "Cell | None" = None, main: str | None = None) -> ImportResult:
+        raise NotImplementedError(f"post-processor {self.name!r} cannot import")
+
+    @property
+    def can_import(self) -> bool:
+        return type(self).import_ is not PostProcessor.import_
+
+    # helpers for plugins
+
+    def resolve_options(self, options: ExportOptions | None) -> ExportOptions:
+        """Options with the defaults filled in; raises ValueError for an unknown style or setting."""
+        options = options or ExportOptions()
+        style = options.style or self.styles[0]
+        if style not in self.styles:
+            raise ValueError(f"{self.name} has no style {style!r}; use one of: {', '.join(self.styles)}")
+        unknown = sorted(set(options.settings) - set(self.settings))
+        if unknown:
+            raise ValueError(
+                f"{self.name} has no setting {unknown[0]!r}; known: {', '.join(sorted(self.settings)) or 'none'}"
+            )
+        settings = {**self.settings, **options.settings}
+        limit = options.max_moves_per_part or self.default_max_moves_per_part
+        return ExportOptions(style, options.templates, limit, settings, options.verify)

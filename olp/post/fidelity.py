@@ -1,0 +1,101 @@
+"""Does the written text make the robot do what the simulation showed?
+
+After an export: import the text again (as the controller reads it: pose values, then the joint
+solution the configuration flags select), and compare every point with the simulated one. A
+Cartesian point must lie within 0.01 mm (and 0.001 deg) of the program's pose and resolve to the
+simulated joint solution: same branch, same turns. Differences become Issues of kind "fidelity".
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from olp.post.api import Issue
+from olp.post.solve import TargetSolution, describe
+from olp.program.instructions import targets_of
+from olp.program.targets import CartesianTarget, JointTarget
+
+POSITION_TOL = 1e-5  # m: 0.01 mm
+ANGLE_TOL = math.radians(0.001)
+JOINT_TOL = math.radians(0.01)  # the same solution, up to the rounding of the written pose
+TURN_TOL = math.radians(1.0)  # beyond this it is another solution or another turn
+
+
+def verify(post, program, cell, result, solution=None) -> list[Issue]:
+    from olp.post.solve import solve_program
+
+    if solution is None:
+        solution = solve_program(program, cell, _Exact())
+    back = post.import_(result.files, cell=cell, main=result.main)
+    issues = [Issue("warning", "fidelity", f"the written text does not read back cleanly: {i.message}",
+                    None, i.source) for i in back.issues if i.severity != "info"]
+    written = [back.program.resolve(t) for _, ins in back.program.moves() for t in targets_of(ins)]
+    items = solution.items
+    if len(written) != len(items):
+        issues.append(Issue("warning", "fidelity", f"the text holds {len(written)} targets, the program "
+                            f"{len(items)}: the check compares them in order as far as they go"))
+    robot = solution.robot
+    checked = 0
+    for item, target in zip(items, written):
+        problem = _compare(program, cell, robot, item, target)
+        if problem is not None:
+            issues.append(Issue(problem[0], "fidelity", f"{describe(program, item)}: {problem[1]}", item.index,
+                                getattr(program.instructions[item.index], "source", None)))
+        checked += item.cartesian
+    if not any(i.severity in ("error", "warning") for i in issues):
+        issues.append(Issue("info", "fidelity", f"fidelity: {checked} Cartesian point(s) read back and solved "
+                            "again: all on the simulated joint solution, within 0.01 mm"))
+    return issues
+
+
+def _compare(program, cell, robot, item: TargetSolution, target):
+    if not item.cartesian:
+        if not isinstance(target, JointTarget):
+            return "error", "an axis point came back as a Cartesian one"
+        gap = np.max(np.abs(np.subtract(target.joints, item.joints_sim)))
+        return None if gap <= JOINT_TOL else ("error", f"axis values differ by {math.degrees(gap):.4f} deg")
+    if not isinstance(target, CartesianTarget):
+        return "error", "a Cartesian point came back as an axis point"
+    if not cell.has_frame(target.frame):
+        return "error", f"it came back in frame {target.frame!r}, which the cell does not have"
+    expected = cell.frame_pose(item.frame) @ item.pose
+    actual = cell.frame_pose(target.frame) @ target.pose
+    dp, da = expected.distance(actual)
+    if dp > POSITION_TOL or da > ANGLE_TOL:
+        return "error", f"the written pose is {dp * 1000:.4f} mm, {math.degrees(da):.4f} deg away"
+    if item.joints_sim is None:
+        return None  # unreachable: already reported by the export
+    if target.joints_hint is None:
+        return "error", "the controller finds no joint solution with the written configuration"
+    gap = np.abs(np.subtract(target.joints_hint, item.joints_sim))
+    worst = int(np.argmax(gap))
+    if gap[worst] <= JOINT_TOL:
+        return None
+    axis = robot.axis_names[worst]
+    sim, got = robot.to_controller_deg(item.joints_sim), robot.to_controller_deg(target.joints_hint)
+    text = (f"the written configuration selects {axis} = {got[worst]:.3f} deg, the simulation used "
+            f"{sim[worst]:.3f} deg")
+    if gap[worst] > TURN_TOL or robot.branch(target.joints_hint) != robot.branch(item.joints_sim):
+        return "error", text
+    return "warning", text + " (next to a singularity)"
+
+
+class _Exact:
+    """A codec that writes poses unrounded, for solving a program without a plugin's codec."""
+
+    decimals = (12,) * 7
+    min_decimals = (0,) * 7
+
+    def encode(self, positions, quaternions):
+        return np.column_stack([positions, quaternions])
+
+    def decode(self, values):
+        from olp.geometry import rotations as rot
+
+        T = np.zeros((len(values), 4, 4))
+        T[:, :3, :3] = rot.quat_to_matrix(values[:, 3:])
+        T[:, :3, 3] = values[:, :3]
+        T[:, 3, 3] = 1.0
+        return T

@@ -1,0 +1,204 @@
+"""Shared machinery of the importers: reading the files, mapping controller numbers and names
+back to the cell, collecting issues with file:line, and solving joints from configuration flags.
+
+An importer parses into plain values, lets `FlagSolver` find the joint solution every flagged
+point stands for (with a cell: as the controller would), and builds the Program at the end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+from olp.cell.model import FLANGE, WORLD, Cell, check_name
+from olp.errors import OlpError
+from olp.geometry import Pose
+from olp.post.api import Issue
+from olp.post.kinematics import ANY, ArmSolver, Constraints, code_branch
+from olp.post.names import NameRules, NameTable
+from olp.program.instructions import SourceLocation
+
+MAX_BYTES = 200_000_000
+
+
+class SourceFiles:
+    """The files of one program: the main file on disk and its neighbours, or a mapping
+    name -> text (a PostResult's files). Names are matched case-insensitively, as controllers do."""
+
+    def __init__(self, source, main: str | None = None, suffixes: tuple[str, ...] = ()) -> None:
+        self._texts: dict[str, str] = {}
+        if isinstance(source, Mapping):
+            self.folder = None
+            self._names = {n.lower(): n for n in source}
+            self._texts = {n.lower(): t for n, t in source.items()}
+            if main is None:
+                main = next((n for n in source if Path(n).suffix.lower() in suffixes), None)
+            if main is None or main.lower() not in self._names:
+                raise OlpError(f"no {' or '.join(suffixes)} file among {', '.join(source) or 'no files'}")
+            self.main = self._names[main.lower()]
+        else:
+            path = Path(source)
+            if not path.is_file():
+                raise OlpError(f"no such file: {path}", file=path,
+                               hint="give the program file (" + ", ".join(suffixes) + ")")
+            self.folder = path.parent
+            self._names = {p.name.lower(): p.name for p in self.folder.iterdir() if p.is_file()}
+            self.main = path.name
+
+    def find(self, name: str) -> str | None:
+        return self._names.get(name.lower())
+
+    def display(self, name: str) -> str:
+        return name if self.folder is None else str(self.folder / name)
+
+    def read(self, name: str) -> str:
+        key = name.lower()
+        if key not in self._texts:
+            path = self.folder / self._names[key]
+            try:
+                data = path.read_bytes()
+            except OSError as err:
+                raise OlpError(f"cannot read: {err.strerror}", file=path) from None
+            if len(data) > MAX_BYTES:
+                raise OlpError(f"the file is {len(data) / 1e6:.0f} MB, too big for a robot program", file=path)
+            self._texts[key] = decode(data)
+        return self._texts[key]
+
+
+def decode(data: bytes) -> str:
+    """UTF-8 (OmniCore, with or without BOM), else Windows-1252 / ISO-8859-1 (KR C4, IRC5)."""
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        text = data.decode("cp1252", errors="replace")
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+@dataclass
+class Log:
+    issues: list[Issue] = field(default_factory=list)
+    _once: set = field(default_factory=set)
+
+    def add(self, severity: str, kind: str, message: str, where: SourceLocation | None = None,
+            once=None) -> None:
+        if once is not None:
+            if once in self._once:
+                return
+            self._once.add(once)
+        self.issues.append(Issue(severity, kind, message, None, where))
+
+
+def olp_name(text: str, fallback: str = "p") -> str:
+    """A controller identifier as a valid olp name (they nearly always are already)."""
+    name = "".join(c if c.isalnum() or c == "_" else "_" for c in text)[:64] or fallback
+    if not (name[0].isalpha() or name[0] == "_"):
+        name = fallback + name
+    check_name(name[:64], "name")
+    return name[:64]
+
+
+class CellMap:
+    """Controller numbers (KRL) or written names (RAPID) -> the cell's tools, frames, signals.
+    Without a cell, names are made up from the numbers (tool1, base2, out3)."""
+
+    def __init__(self, cell: Cell | None, rules: NameRules | None, log: Log) -> None:
+        self.cell, self.log = cell, log
+        self.by_written: dict[tuple[str, str], str] = {}
+        if cell is not None and rules is not None:
+            table = NameTable(rules)  # the same names the exporter hands out, in the same order
+            for kind, items in (("tool", cell.tools), ("frame", cell.frames), ("signal", cell.signals)):
+                for item in items:
+                    self.by_written[(kind, table.name(item.name, kind).upper())] = item.name
+
+    def tool_number(self, number: int, where) -> str:
+        if number == 0:
+            return FLANGE
+        return self._by_number("tool", number, self.cell.tools if self.cell else (), f"tool{number}", where)
+
+    def frame_number(self, number: int, where) -> str:
+        if number == 0:
+            return WORLD
+        return self._by_number("frame", number, self.cell.frames if self.cell else (), f"base{number}", where)
+
+    def signal_number(self, direction: str, number: int, where) -> str:
+        items = [s for s in self.cell.signals if s.direction == direction] if self.cell else ()
+        return self._by_number(f"{direction}put", number, items, f"{direction}{number}", where)
+
+    def _by_number(self, kind: str, number: int, items, made_up: str, where) -> str:
+        for item in items:
+            if item.number == number:
+                return item.name
+        if self.cell is None:
+            self.log.add("info", "no-cell", "no cell given: tools, bases and signals are named after their "
+                         "numbers (tool1, base2, out3 ...); import with the cell to get its names", where,
+                         once="no-cell")
+        else:
+            self.log.add("warning", "unknown", f"the cell has no {kind} number {number}; named {made_up!r}",
+                         where, once=(kind, number))
+        return made_up
+
+    def named(self, kind: str, written: str, where) -> str:
+        """A tool, frame or signal by the name written in the file."""
+        if self.cell is None:
+            return olp_name(written)
+        name = self.by_written.get((kind, written.upper()))
+        if name is None:
+            self.log.add("warning", "unknown", f"the cell has no {kind} {written!r}", where, once=(kind, written))
+            return olp_name(written)
+        return name
+
+
+class FlagSolver:
+    """Joint solutions of imported points from their configuration flags, in one batch."""
+
+    def __init__(self, cell: Cell | None, robot_name: str | None, log: Log) -> None:
+        self.cell, self.log = cell, log
+        self.robot = self.base = None
+        self._rows: list = []
+        if cell is not None and cell.robots:
+            try:
+                from olp.robot.library import load_robot
+
+                placement = cell.robot(robot_name)
+                self.robot, self.base = load_robot(placement.model), placement.base
+            except (KeyError, OlpError) as err:
+                log.add("warning", "no-robot", f"joint solutions not computed: {err}", once="no-robot")
+
+    def add(self, pose: Pose, frame: str, tool: str, branch: int, sign=None, quadrant=None, where=None) -> int:
+        """Queue a point; returns its ticket for `results`. sign/quadrant: per axis or None."""
+        self._rows.append((pose, frame, tool, branch, sign, quadrant, where))
+        return len(self._rows) - 1
+
+    def results(self) -> list[tuple[np.ndarray, int] | None]:
+        if self.robot is None or not self._rows:
+            return [None] * len(self._rows)
+        dof = self.robot.dof
+        solver = ArmSolver(self.robot)
+        mats = []
+        for pose, frame, tool, *_ in self._rows:
+            frame_pose = self.cell.frame_pose(frame) if self.cell.has_frame(frame) else Pose()
+            tcp = self.cell.tool(tool).tcp if self.cell.has_tool(tool) else Pose()
+            mats.append((self.base.inv() @ frame_pose @ pose @ tcp.inv()).matrix)
+        branch = np.array([r[3] for r in self._rows])
+        sign = np.array([r[4] if r[4] is not None else [0] * dof for r in self._rows])
+        quadrant = np.array([r[5] if r[5] is not None else [ANY] * dof for r in self._rows])
+        seeds = np.tile(np.asarray(self.robot.home, dtype=float), (len(mats), 1))
+        q, found, codes = solver.solve(np.array(mats), seeds, Constraints(branch, sign, quadrant))
+        out = []
+        for r, row in enumerate(self._rows):
+            if found[r]:
+                out.append((q[r], int(codes[r])))
+            else:
+                self.log.add("warning", "unreachable", "the robot has no joint solution for this point with "
+                             "its configuration flags (out of reach, or flags that do not fit)", row[6])
+                out.append(None)
+        return out
+
+
+def branch_of(code: int):
+    return None if code == ANY else code_branch(code)

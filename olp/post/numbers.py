@@ -1,0 +1,54 @@
+"""Numbers as controller files hold them: fixed-point, '.' as decimal mark, never NaN or inf.
+
+Python's format() ignores the locale, so a German Windows gives the same text as Linux. A value
+that is not finite is a bug upstream: writing it would make the controller refuse the file (or,
+worse, read a 0), so it raises at once.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+class NonFiniteNumber(ValueError):
+    """A NaN or infinite value was about to be written to a controller file."""
+
+
+def fixed(value: float, decimals: int, min_decimals: int = 0) -> str:
+    """`value` with at most `decimals` decimals, trailing zeros dropped down to `min_decimals`.
+
+    fixed(500, 3, 1) -> '500.0', fixed(0.15, 5) -> '0.15', fixed(-0.0001, 3) -> '0'.
+    """
+    if value != value or value in (math.inf, -math.inf):
+        raise NonFiniteNumber(f"{value!r} cannot be written to a controller file")
+    text = f"{value:.{decimals}f}"
+    if decimals > min_decimals:
+        keep = len(text) - decimals + min_decimals  # index just past the last digit to keep
+        end = len(text)
+        while end > keep and text[end - 1] == "0":
+            end -= 1
+        text = text[: end - 1] if text[end - 1] == "." else text[:end]
+    if text[0] == "-" and not text.strip("-0."):
+        text = text[1:]  # -0.000 is 0
+    return text
+
+
+def significant(value: float, digits: int = 6) -> str:
+    """KUKA pendant style: `digits` significant digits with trailing zeros (100.000, 2.00000).
+
+    Tiny values fall back to fixed-point: KRL data lists never hold exponents here.
+    """
+    if value != value or value in (math.inf, -math.inf):
+        raise NonFiniteNumber(f"{value!r} cannot be written to a controller file")
+    if value == 0:
+        return "0.0"
+    if abs(value) < 10.0 ** -(digits - 2) or abs(value) >= 10.0**digits:
+        return fixed(value, digits, 1)
+    text = f"{value:#.{digits}g}"
+    return text[1:] if text[0] == "-" and not text.strip("-0.") else text
+
+
+def integer(value: float) -> str:
+    if value != value or value in (math.inf, -math.inf):
+        raise NonFiniteNumber(f"{value!r} cannot be written to a controller file")
+    return str(int(round(value)))

@@ -1,0 +1,305 @@
+"""Which joint solution every target of a program stands for, and the flags that select it.
+
+For each target of each move: the joints the simulation used (the planner's choice when a
+Trajectory is given; else, as the planner does, the solution nearest the previous target,
+honouring the target's branch, or the taught joints_hint), then the pose as the file will hold it
+(rounded by the plugin's `PoseCodec`) solved again near those joints. The configuration flags come
+from that last solution, i.e. from exactly the numbers the controller reads: an axis sitting on
+0 deg in the simulation may be -1e-6 deg after rounding, and the turn bit has to say so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from olp.cell.model import WORLD, Cell
+from olp.geometry import Pose
+from olp.geometry import rotations as rot
+from olp.post.api import Issue
+from olp.post.kinematics import ANY, ArmSolver, Constraints, branch_code
+from olp.post.numbers import fixed
+from olp.program.instructions import Circ, Lin, Spline, targets_of
+from olp.program.program import Program
+from olp.program.targets import CartesianTarget, JointTarget, PointRef, Target
+from olp.program.validate import label
+from olp.robot.configuration import ConfigFlags
+
+HINT_TOLERANCE = np.radians(0.05)  # a joints_hint this close to a solution of its pose picks it
+WRITTEN_TOLERANCE = np.radians(0.01)  # rounding may move the controller's solution this much
+
+
+class PoseCodec(Protocol):
+    """How a plugin writes a pose: values in its units, and how many decimals each gets."""
+
+    decimals: tuple[int, ...]
+    min_decimals: tuple[int, ...]
+
+    def encode(self, positions: np.ndarray, quaternions: np.ndarray) -> np.ndarray:
+        """(N, 3) m and (N, 4) w-first -> (N, m) values in file units."""
+
+    def decode(self, values: np.ndarray) -> np.ndarray:
+        """(N, m) values -> (N, 4, 4) poses."""
+
+
+@dataclass
+class TargetSolution:
+    index: int  # instruction index
+    slot: int  # position among the instruction's targets (CIRC: 0 = auxiliary point)
+    target: Target  # resolved
+    point: str | None  # the taught point's name, None for an inline target
+    tool: str
+    frame: str = WORLD  # frame the pose is written in (a path move's points share one)
+    pose: Pose | None = None  # TCP in `frame`; None for joint targets of PTP moves
+    converted: str | None = None  # why the written form differs from the target, if it does
+    joints_sim: np.ndarray | None = None  # rad, the simulated solution
+    text: tuple[str, ...] | None = None  # pose values as written
+    joints: np.ndarray | None = None  # rad, what the controller computes from text and flags
+    flags: ConfigFlags | None = None
+    code: int | None = None  # branch code of joints_sim (olp.post.kinematics)
+
+    @property
+    def cartesian(self) -> bool:
+        return self.pose is not None
+
+
+@dataclass
+class Solution:
+    robot: object
+    base: Pose  # robot base in world
+    items: list[TargetSolution]
+    issues: list[Issue] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self._at = {(t.index, t.slot): t for t in self.items}
+
+    def at(self, index: int, slot: int = -1) -> TargetSolution:
+        if slot < 0:
+            slot = max(k for i, k in self._at if i == index)
+        return self._at[(index, slot)]
+
+    def of(self, index: int) -> list[TargetSolution]:
+        return [t for t in self.items if t.index == index]
+
+
+def solve_program(program: Program, cell: Cell, codec: PoseCodec, *, trajectory=None, robot=None) -> Solution:
+    from olp.robot.library import load_robot
+
+    placement = cell.robot(program.robot)
+    robot = robot or load_robot(placement.model)
+    items, issues = _items(program, cell, robot, placement.base)
+    solver = ArmSolver(robot)
+    cart = [t for t in items if t.cartesian]
+    if cart:
+        flange = _flange_matrices(cart, cell, placement.base, _pose_matrices(cart))
+        _solve_simulated(program, robot, solver, items, cart, flange, trajectory, issues)
+        _solve_written(program, cell, placement.base, solver, codec, cart, issues)
+    return Solution(robot, placement.base, items, issues)
+
+
+# -- targets ----------------------------------------------------------------------------------
+
+
+def _items(program: Program, cell: Cell, robot, base: Pose) -> tuple[list[TargetSolution], list[Issue]]:
+    items: list[TargetSolution] = []
+    issues: list[Issue] = []
+    for i, ins in enumerate(program.instructions):
+        refs = targets_of(ins)
+        if not refs:
+            continue
+        resolved = [program.resolve(t) for t in refs]
+        path = isinstance(ins, (Lin, Circ, Spline))
+        frames = [t.frame for t in resolved if isinstance(t, CartesianTarget)]
+        frame = frames[-1] if frames else WORLD
+        for k, (ref, target) in enumerate(zip(refs, resolved)):
+            item = TargetSolution(i, k, target, ref.name if isinstance(ref, PointRef) else None, ins.tool)
+            if isinstance(target, JointTarget):
+                item.joints_sim = np.array(target.joints, dtype=float)
+                if path:
+                    item.frame = frame
+                    tcp = base @ robot.fk(item.joints_sim) @ cell.tool(ins.tool).tcp
+                    item.pose = cell.frame_pose(frame).inv() @ tcp
+                    item.converted = "joint target on a path move, written as its Cartesian pose"
+            else:
+                item.frame = frame if path else target.frame
+                item.pose = target.pose
+                if item.frame != target.frame:
+                    item.pose = cell.frame_pose(item.frame).inv() @ cell.frame_pose(target.frame) @ target.pose
+                    item.converted = f"expressed in {item.frame}, the frame of the move's target"
+            items.append(item)
+    return items, issues
+
+
+def _pose_matrices(cart: list[TargetSolution]) -> np.ndarray:
+    positions = np.array([t.pose.position for t in cart])
+    quats = np.array([t.pose.quaternion for t in cart])
+    return _matrices(positions, rot.quat_to_matrix(quats))
+
+
+def _matrices(positions, rotations) -> np.ndarray:
+    T = np.zeros((len(positions), 4, 4))
+    T[:, :3, :3] = rotations
+    T[:, :3, 3] = positions
+    T[:, 3, 3] = 1.0
+    return T
+
+
+def _flange_matrices(cart, cell: Cell, base: Pose, poses_in_frame: np.ndarray) -> np.ndarray:
+    """Flange in the robot base: base^-1 frame P tool^-1, batched."""
+    base_inv = base.inv().matrix
+    frames = {name: base_inv @ cell.frame_pose(name).matrix for name in {t.frame for t in cart}}
+    tools = {name: cell.tool(name).tcp.inv().matrix for name in {t.tool for t in cart}}
+    left = np.stack([frames[t.frame] for t in cart])
+    right = np.stack([tools[t.tool] for t in cart])
+    return left @ poses_in_frame @ right
+
+
+# -- the simulated solution -------------------------------------------------------------------
+
+
+def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, issues) -> None:
+    row = {id(t): r for r, t in enumerate(cart)}
+    n = len(cart)
+    seeds = np.zeros((n, robot.dof))
+    seeded = np.zeros(n, bool)
+    last_of = _trajectory_seeds(trajectory, robot.dof) if trajectory is not None else {}
+    for r, t in enumerate(cart):
+        if t.joints_sim is not None:
+            continue
+        if t.target.joints_hint is not None:
+            seeds[r], seeded[r] = t.target.joints_hint, True
+        elif t.slot == len(targets_of(program.instructions[t.index])) - 1 and t.index in last_of:
+            seeds[r], seeded[r] = last_of[t.index], True
+    wanted = np.array([
+        branch_code(t.target.branch) if isinstance(t.target, CartesianTarget) and t.target.branch
+        and t.target.joints_hint is None and not seeded[r] else ANY
+        for r, t in enumerate(cart)
+    ])
+    if solver.closed_form:
+        cands = solver.candidates(flange, np.where(seeded, seeds[:, 3], 0.0))
+        solve_rows = lambda rows, s: solver.select(cands.take(rows), s, Constraints(wanted[rows]))  # noqa: E731
+    else:
+        solve_rows = lambda rows, s: solver.solve(flange[rows], s, Constraints(wanted[rows]))  # noqa: E731
+    found = np.zeros(n, bool)
+    solved = np.zeros((n, robot.dof))
+    rows = np.flatnonzero(seeded)
+    if len(rows):
+        solved[rows], found[rows], _ = solve_rows(rows, seeds[rows])
+        for r in rows:
+            hint = cart[r].target.joints_hint
+            if hint is not None and found[r] and np.max(np.abs(solved[r] - hint)) > HINT_TOLERANCE:
+                issues.append(_issue(program, cart[r], "warning", "hint-mismatch",
+                                     "its joints_hint is not a solution of its pose; the nearest solution is used"))
+    previous = np.asarray(robot.home, dtype=float)
+    if trajectory is not None and last_of:
+        previous = last_of[min(last_of)]
+    for t in items:
+        r = row.get(id(t))
+        if r is None:
+            previous = t.joints_sim
+            continue
+        if not seeded[r]:
+            q, ok, _ = solve_rows(np.array([r]), previous[None, :])
+            solved[r], found[r] = q[0], ok[0]
+        if found[r]:
+            t.joints_sim = solved[r]
+            previous = solved[r]
+        else:
+            why = "no solution with the taught configuration" if wanted[r] != ANY else "the pose is out of reach"
+            issues.append(_issue(program, t, "error", "unreachable", f"no joint solution ({why})"))
+
+
+def _trajectory_seeds(trajectory, dof: int) -> dict[int, np.ndarray]:
+    """Instruction index -> the planner's last joint sample of it."""
+    index = None
+    for name in ("instruction", "instructions", "instruction_index"):
+        if hasattr(trajectory, name):
+            index = np.asarray(getattr(trajectory, name))
+            break
+    q = np.asarray(getattr(trajectory, "q", None), dtype=float)
+    if index is None or q.ndim != 2 or q.shape[1] != dof or len(index) != len(q):
+        raise TypeError("a trajectory needs q (samples x axes) and instruction (one index per sample)")
+    seeds = {}
+    for sample, i in enumerate(index):
+        if i is not None and int(i) >= 0:
+            seeds[int(i)] = q[sample]
+    return seeds
+
+
+# -- the solution of the pose as written --------------------------------------------------------
+
+
+def _solve_written(program, cell, base, solver, codec, cart, issues) -> None:
+    positions = np.array([t.pose.position for t in cart])
+    quats = np.array([t.pose.quaternion for t in cart])
+    values = codec.encode(positions, quats)
+    decimals, minimum = codec.decimals, codec.min_decimals
+    texts = [tuple(fixed(v, d, m) for v, d, m in zip(row, decimals, minimum)) for row in values.tolist()]
+    written = codec.decode(np.array([[float(x) for x in text] for text in texts]))
+    flange = _flange_matrices(cart, cell, base, written)
+    sim = [t.joints_sim is not None for t in cart]
+    seeds = np.array([t.joints_sim if ok else solver.robot.home for t, ok in zip(cart, sim)], dtype=float)
+    wanted = np.array([branch_code(solver.robot.branch(t.joints_sim)) if ok and not solver.closed_form else ANY
+                       for t, ok in zip(cart, sim)])
+    if solver.closed_form:
+        # the simulated branch, read from the candidates of the exact pose (Robot.branch is slow)
+        sim_flange = _flange_matrices(cart, cell, base, _pose_matrices(cart))
+        _, _, codes = solver.select(solver.candidates(sim_flange, seeds[:, 3]), seeds, Constraints.none(len(cart)))
+        wanted = np.where(sim, codes, ANY)
+    q, found, codes = solver.solve(flange, seeds, Constraints(wanted))
+    for r, t in enumerate(cart):
+        t.text = texts[r]
+        if not sim[r]:
+            continue
+        if not found[r]:
+            issues.append(_issue(program, t, "error", "rounding",
+                                 "rounded to the file's precision it has no solution on its branch"))
+            continue
+        t.joints = q[r]
+        t.code = int(codes[r])
+        t.flags = solver.flags(q[r], codes[r])
+        moved = np.max(np.abs(q[r] - t.joints_sim))
+        if moved > WRITTEN_TOLERANCE:
+            axis = solver.robot.axis_names[int(np.argmax(np.abs(q[r] - t.joints_sim)))]
+            issues.append(_issue(
+                program, t, "warning", "singularity",
+                f"rounded to the file's precision, {axis} moves by {np.degrees(moved):.3f} deg: "
+                "the point is next to a singularity, the controller may turn the wrist differently"))
+
+
+def configuration_changes(program: Program, solution: Solution) -> list[Issue]:
+    """Path moves whose targets lie on another branch than where the move starts: the arm would
+    pass a singularity on the way, which a controller refuses (KUKA keeps S on LIN and CIRC;
+    ABB stops with ConfL \\On)."""
+    from olp.post.kinematics import code_branch
+
+    out, previous, flagged = [], None, set()
+    for t in solution.items:
+        code = t.code
+        if code is None and t.joints_sim is not None:
+            code = branch_code(solution.robot.branch(t.joints_sim))
+        ins = program.instructions[t.index]
+        if (isinstance(ins, (Lin, Circ, Spline)) and code is not None and previous is not None
+                and code != previous and t.index not in flagged):
+            flagged.add(t.index)
+            a, b = code_branch(previous), code_branch(code)
+            out.append(_issue(program, t, "warning", "configuration-change",
+                              f"the arm changes configuration along this path move ({a.shoulder}/{a.elbow}/"
+                              f"{a.wrist} -> {b.shoulder}/{b.elbow}/{b.wrist}): it passes a singularity, which the "
+                              "controller will not do on a path move (KUKA keeps S on LIN/CIRC, ABB stops with "
+                              "ConfL \\On); the simulation and the robot part ways here"))
+        previous = code if code is not None else previous
+    return out
+
+
+def _issue(program: Program, t: TargetSolution, severity: str, kind: str, text: str) -> Issue:
+    name = t.point or f"target {t.slot + 1}"
+    ins = program.instructions[t.index]
+    return Issue(severity, kind, f"{label(program, t.index)} {name}: {text}", t.index,
+                 getattr(ins, "source", None))
+
+
+def describe(program: Program, t: TargetSolution) -> str:
+    return f"{label(program, t.index)} {t.point or f'target {t.slot + 1}'}"

@@ -1,0 +1,52 @@
+"""User-replaceable text templates: string.Template with `@` fields (`@name`, `@{name}`).
+
+`$` and `%` belong to KRL ($OUT[1], %{PE}) and `{}` to its aggregates, so fields use `@`, which
+neither KRL nor RAPID uses; `@@` writes a literal `@`.
+
+A plugin ships default templates for its header, footer and each instruction; a user replaces
+any of them through `ExportOptions.templates` (or a [templates] table in an options TOML file)
+without touching the plugin. A template naming an unknown field fails on first use with the
+list of fields it may use.
+"""
+
+from __future__ import annotations
+
+import string
+from typing import Mapping
+
+
+class TemplateError(ValueError):
+    pass
+
+
+class _Template(string.Template):
+    delimiter = "@"
+
+
+class Templates:
+    def __init__(self, defaults: Mapping[str, str], overrides: Mapping[str, str] | None = None) -> None:
+        overrides = dict(overrides or {})
+        unknown = sorted(set(overrides) - set(defaults))
+        if unknown:
+            raise TemplateError(
+                f"there is no template {unknown[0]!r}; the templates are: {', '.join(sorted(defaults))}"
+            )
+        self.texts = {**defaults, **overrides}
+        self.overridden = frozenset(overrides)
+        self._compiled = {name: _Template(text) for name, text in self.texts.items()}
+
+    def render(self, template: str, /, **fields) -> str:
+        try:
+            return self._compiled[template].substitute(fields)
+        except KeyError as err:
+            raise TemplateError(
+                f"template {template!r} uses @{{{err.args[0]}}}, which it is not given; "
+                f"its fields are: {', '.join(sorted(fields)) or 'none'}"
+            ) from None
+        except ValueError as err:  # a lone '$'
+            raise TemplateError(f"template {template!r}: {err} (write @@ for a literal @)") from None
+
+    def lines(self, template: str, /, **fields) -> list[str]:
+        """The rendered template as lines (an empty rendering gives no lines)."""
+        text = self.render(template, **fields)
+        return text.split("\n") if text else []

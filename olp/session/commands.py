@@ -1,0 +1,197 @@
+"""Undoable edit commands on a Program.
+
+Each command knows how to apply itself and how to take itself back, and records what it changed
+so that undo restores exactly the old values (instructions and targets are frozen values, so
+keeping the old object is enough). Commands only touch `program.instructions` and
+`program.points`; the `Document` runs them and keeps the history.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from olp.program.instructions import Instruction
+from olp.program.program import Program
+from olp.program.targets import Target
+
+
+class Command:
+    """Base class: `text` names the edit for the Undo menu; `rows` are the lines it touched."""
+
+    text: str = "Edit"
+
+    def redo(self, program: Program) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def undo(self, program: Program) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return ()
+
+    @property
+    def structural(self) -> bool:
+        """True when lines are added, removed or reordered (views must re-read the list)."""
+        return False
+
+    def merge(self, other: Command) -> bool:
+        """Absorb `other` (the next command) into this one; True if merged (e.g. typing a value)."""
+        return False
+
+
+@dataclass
+class InsertInstruction(Command):
+    index: int
+    instruction: Instruction
+    text: str = "Insert line"
+
+    def redo(self, program: Program) -> None:
+        program.instructions.insert(self.index, self.instruction)
+
+    def undo(self, program: Program) -> None:
+        del program.instructions[self.index]
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return (self.index,)
+
+    @property
+    def structural(self) -> bool:
+        return True
+
+
+@dataclass
+class DeleteInstructions(Command):
+    indices: tuple[int, ...]
+    text: str = "Delete lines"
+    removed: list[tuple[int, Instruction]] = field(default_factory=list)
+
+    def redo(self, program: Program) -> None:
+        self.removed = [(i, program.instructions[i]) for i in sorted(set(self.indices))]
+        for i, _ in reversed(self.removed):
+            del program.instructions[i]
+
+    def undo(self, program: Program) -> None:
+        for i, instruction in self.removed:
+            program.instructions.insert(i, instruction)
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return tuple(sorted(set(self.indices)))
+
+    @property
+    def structural(self) -> bool:
+        return True
+
+
+@dataclass
+class MoveInstruction(Command):
+    """Move line `source` so that it ends up at index `target`."""
+
+    source: int
+    target: int
+    text: str = "Move line"
+
+    def redo(self, program: Program) -> None:
+        program.instructions.insert(self.target, program.instructions.pop(self.source))
+
+    def undo(self, program: Program) -> None:
+        program.instructions.insert(self.source, program.instructions.pop(self.target))
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return (self.source, self.target)
+
+    @property
+    def structural(self) -> bool:
+        return True
+
+
+@dataclass
+class ReplaceInstruction(Command):
+    index: int
+    instruction: Instruction
+    text: str = "Edit line"
+    merge_key: str | None = None  # equal keys on consecutive edits merge into one undo step
+    old: Instruction | None = None
+
+    def redo(self, program: Program) -> None:
+        if self.old is None:
+            self.old = program.instructions[self.index]
+        program.instructions[self.index] = self.instruction
+
+    def undo(self, program: Program) -> None:
+        program.instructions[self.index] = self.old
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return (self.index,)
+
+    def merge(self, other: Command) -> bool:
+        if (isinstance(other, ReplaceInstruction) and self.merge_key is not None
+                and other.merge_key == self.merge_key and other.index == self.index):
+            self.instruction = other.instruction
+            return True
+        return False
+
+
+_ABSENT = object()
+
+
+@dataclass
+class SetPoint(Command):
+    """Set (or teach, if new) the taught point `name`; every move that names it follows."""
+
+    name: str
+    target: Target
+    users: tuple[int, ...] = ()
+    text: str = "Edit point"
+    merge_key: str | None = None
+    old: object = _ABSENT
+
+    def redo(self, program: Program) -> None:
+        if self.old is _ABSENT:
+            self.old = program.points.get(self.name, None)
+        program.points[self.name] = self.target
+
+    def undo(self, program: Program) -> None:
+        if self.old is None:
+            del program.points[self.name]
+        else:
+            program.points[self.name] = self.old
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return self.users
+
+    def merge(self, other: Command) -> bool:
+        if (isinstance(other, SetPoint) and self.merge_key is not None
+                and other.merge_key == self.merge_key and other.name == self.name):
+            self.target = other.target
+            return True
+        return False
+
+
+@dataclass
+class Macro(Command):
+    """Several commands as one undo step (e.g. teach a point and insert the move that uses it)."""
+
+    commands: list[Command]
+    text: str = "Edit"
+
+    def redo(self, program: Program) -> None:
+        for command in self.commands:
+            command.redo(program)
+
+    def undo(self, program: Program) -> None:
+        for command in reversed(self.commands):
+            command.undo(program)
+
+    @property
+    def rows(self) -> tuple[int, ...]:
+        return tuple(sorted({r for c in self.commands for r in c.rows}))
+
+    @property
+    def structural(self) -> bool:
+        return any(c.structural for c in self.commands)

@@ -1,0 +1,348 @@
+"""Edits as a robot programmer asks for them, turned into undoable commands on a Document.
+
+Values arrive in SI units (m, rad, s, fractions); `olp.session.properties` converts from what a
+form shows (mm, deg, mm/s, %). Invalid values raise ValueError before anything changes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from olp.cell.model import FLANGE, WORLD
+from olp.geometry import Pose
+from olp.program.instructions import MOVES, Circ, Comment, Lin, Ptp, SetOutput, Wait, targets_of
+from olp.program.targets import CartesianTarget, JointTarget, PointRef, Target
+from olp.session.commands import DeleteInstructions, InsertInstruction, MoveInstruction, ReplaceInstruction, SetPoint
+from olp.session.document import Document
+from olp.session.scene import flange_in_base, tcp_world
+
+MOTION_TYPES = ("PTP", "LIN", "CIRC")
+DEFAULT_PATH_SPEED = 0.25  # m/s for a new LIN or CIRC when the program has no other to copy
+DEFAULT_PTP_SPEED = 1.0  # fraction
+AUX_BULGE = 0.25  # a new CIRC's auxiliary point sits this fraction of the chord off the line
+
+
+# -- lines --------------------------------------------------------------------------------------
+
+
+def insert(doc: Document, index: int, instruction, text: str | None = None) -> int:
+    """Insert `instruction` at `index` (clamped to the list); returns its index."""
+    index = max(0, min(index, len(doc.program.instructions)))
+    doc.execute(InsertInstruction(index, instruction, text or f"Insert line {index + 1}"))
+    return index
+
+
+def delete(doc: Document, indices) -> None:
+    indices = tuple(sorted({int(i) for i in indices}))
+    if not indices:
+        return
+    n = len(doc.program.instructions)
+    if indices[0] < 0 or indices[-1] >= n:
+        raise ValueError(f"line {indices[-1] + 1} does not exist (the program has {n} lines)")
+    what = f"line {indices[0] + 1}" if len(indices) == 1 else f"{len(indices)} lines"
+    doc.execute(DeleteInstructions(indices, f"Delete {what}"))
+
+
+def move(doc: Document, index: int, offset: int) -> int:
+    """Move a line up (offset < 0) or down; returns its new index (unchanged at the ends)."""
+    target = max(0, min(index + offset, len(doc.program.instructions) - 1))
+    if target != index:
+        doc.execute(MoveInstruction(index, target, f"Move line {index + 1} {'up' if offset < 0 else 'down'}"))
+    return target
+
+
+def replace_line(doc: Document, index: int, instruction, text: str, merge_key: str | None = None) -> None:
+    doc.execute(ReplaceInstruction(index, instruction, text, merge_key), mergeable=merge_key is not None)
+
+
+def _move_at(doc: Document, index: int):
+    ins = doc.program.instructions[index]
+    if not isinstance(ins, MOVES):
+        raise ValueError(f"line {index + 1} is not a motion instruction")
+    return ins
+
+
+# -- motion parameters --------------------------------------------------------------------------
+
+
+def set_speed(doc: Document, index: int, speed: float) -> None:
+    """PTP: fraction of the axes' maximum (0..1]; LIN/CIRC/SPLINE: TCP speed in m/s."""
+    ins = _move_at(doc, index)
+    replace_line(doc, index, replace(ins, speed=speed), f"Speed of line {index + 1}", f"{index}:speed")
+
+
+def set_zone(doc: Document, index: int, zone: float | None) -> None:
+    """Blending distance in m; None (or 0) = exact stop."""
+    ins = _move_at(doc, index)
+    zone = None if zone is None or zone <= 0.0 else zone
+    changes = {"zone": zone}
+    if isinstance(ins, Ptp):
+        changes["zone_fraction"] = None
+    replace_line(doc, index, replace(ins, **changes), f"Zone of line {index + 1}", f"{index}:zone")
+
+
+def set_tool(doc: Document, index: int, tool: str) -> None:
+    ins = _move_at(doc, index)
+    if not doc.cell.has_tool(tool):
+        raise ValueError(f"cell {doc.cell.name!r} has no tool {tool!r}")
+    replace_line(doc, index, replace(ins, tool=tool), f"Tool of line {index + 1}: {tool}")
+
+
+def set_orientation(doc: Document, index: int, orientation: str) -> None:
+    ins = _move_at(doc, index)
+    if isinstance(ins, Ptp):
+        raise ValueError("a PTP move has no orientation mode")
+    replace_line(doc, index, replace(ins, orientation=orientation), f"Orientation of line {index + 1}")
+
+
+def set_motion_type(doc: Document, index: int, kind: str) -> None:
+    """Change a move to PTP, LIN or CIRC, keeping its end point, tool and zone. A new CIRC gets
+    an auxiliary point off the straight line, to be touched up."""
+    ins = _move_at(doc, index)
+    kind = kind.upper()
+    if kind not in MOTION_TYPES:
+        raise ValueError(f"motion type must be one of {', '.join(MOTION_TYPES)}, not {kind!r}")
+    current = type(ins).__name__.upper()
+    if kind == current:
+        return
+    end = targets_of(ins)[-1]
+    zone = ins.zone
+    text = f"Line {index + 1}: {current} -> {kind}"
+    if kind == "PTP":
+        new = Ptp(end, speed=_typical_speed(doc, Ptp, DEFAULT_PTP_SPEED), zone=zone, tool=ins.tool)
+        replace_line(doc, index, new, text)
+        return
+    speed = ins.speed if not isinstance(ins, Ptp) else _typical_speed(doc, Lin, DEFAULT_PATH_SPEED)
+    orientation = getattr(ins, "orientation", "slerp")
+    if kind == "LIN":
+        replace_line(doc, index, Lin(end, speed=speed, zone=zone, tool=ins.tool, orientation=orientation), text)
+        return
+    with doc.batch(text):
+        via = _new_aux_point(doc, index, end, ins.tool)
+        replace_line(doc, index, Circ(via, end, speed=speed, zone=zone, tool=ins.tool,
+                                      orientation=orientation), text)
+
+
+def _typical_speed(doc: Document, kind, default: float) -> float:
+    speeds = [i.speed for i in doc.program.instructions if isinstance(i, kind)]
+    return max(set(speeds), key=speeds.count) if speeds else default
+
+
+def _new_aux_point(doc: Document, index: int, end, tool: str) -> PointRef:
+    start = start_pose_world(doc, index)
+    tool_model = doc.cell.tool(tool)
+    end_world = tcp_world(doc.cell, doc.placement, doc.robot, doc.program.resolve(end), tool_model)
+    if start is None or end_world is None:
+        raise ValueError(f"line {index + 1}: the start of the arc is unknown; teach a move before it first")
+    chord = end_world[:3, 3] - start[:3, 3]
+    length = float(np.linalg.norm(chord))
+    if length < 1e-6:
+        raise ValueError(f"line {index + 1} starts where it ends; an arc needs two different points")
+    side = np.cross(chord, [0.0, 0.0, 1.0])
+    if np.linalg.norm(side) < 1e-9:  # a vertical chord: bulge along world x
+        side = np.cross(chord, [1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    middle = Pose.from_matrix(start).interpolate(Pose.from_matrix(end_world), 0.5)
+    world = Pose(tuple(middle.p + side * AUX_BULGE * length), middle.quaternion)
+    frame = _frame_of(doc, end)
+    name = new_point_name(doc, f"{end.name}_aux" if isinstance(end, PointRef) else "aux")
+    target = CartesianTarget(doc.cell.frame_pose(frame).inv() @ world, frame)
+    doc.execute(SetPoint(name, _with_hint(doc, target, tool_model, near=None), (index,),
+                         f"Teach auxiliary point {name}"))
+    return PointRef(name)
+
+
+def start_pose_world(doc: Document, index: int) -> np.ndarray | None:
+    """TCP pose (world) where the move at `index` starts: the end of the move before it."""
+    for ins in reversed(doc.program.instructions[:index]):
+        if isinstance(ins, MOVES):
+            try:
+                target = doc.program.resolve(targets_of(ins)[-1])
+            except KeyError:
+                return None
+            tool = doc.cell.tool(ins.tool) if doc.cell.has_tool(ins.tool) else doc.cell.tool(FLANGE)
+            return tcp_world(doc.cell, doc.placement, doc.robot, target, tool)
+    return None
+
+
+# -- targets ------------------------------------------------------------------------------------
+
+
+def _frame_of(doc: Document, ref) -> str:
+    try:
+        target = doc.program.resolve(ref)
+    except KeyError:
+        return WORLD
+    return target.frame if isinstance(target, CartesianTarget) else WORLD
+
+
+def new_point_name(doc: Document, stem: str = "P") -> str:
+    """A point name not used yet: P1, P2, ... (or stem, stem_2, ...)."""
+    points = doc.program.points
+    if stem == "P":
+        n = 1
+        while f"P{n}" in points:
+            n += 1
+        return f"P{n}"
+    if stem not in points:
+        return stem
+    n = 2
+    while f"{stem}_{n}" in points:
+        n += 1
+    return f"{stem}_{n}"
+
+
+def _with_hint(doc: Document, target: CartesianTarget, tool, near) -> CartesianTarget:
+    """Re-solve the joints hint (the taught axis values) for an edited pose, on the same branch
+    and nearest to the old hint; None if the robot cannot reach it any more."""
+    if not doc.cell.has_frame(target.frame):
+        return replace(target, joints_hint=None)
+    flange = flange_in_base(doc.cell, doc.placement, target, tool)
+    result = doc.robot.ik(flange, near=near, branch=target.branch)
+    return replace(target, joints_hint=None if not result else tuple(float(v) for v in result.best))
+
+
+def set_target(doc: Document, index: int, slot: int, target: Target, *, merge: bool = False) -> None:
+    """Give slot `slot` of line `index` new values. A taught point changes for every line using
+    it; an inline target changes only this line."""
+    ins = _move_at(doc, index)
+    ref = targets_of(ins)[slot]
+    key = f"{index}:target:{slot}" if merge else None
+    if isinstance(ref, PointRef):
+        users = tuple(doc.program.users_of(ref.name))
+        doc.execute(SetPoint(ref.name, target, users, f"Touch up {ref.name}", key), mergeable=merge)
+        return
+    replace_line(doc, index, _with_slot(ins, slot, target), f"Target of line {index + 1}", key)
+
+
+def _with_slot(ins, slot: int, target):
+    if isinstance(ins, (Ptp, Lin)):
+        return replace(ins, target=target)
+    if isinstance(ins, Circ):
+        return replace(ins, via=target) if slot == 0 else replace(ins, target=target)
+    targets = list(ins.targets)
+    targets[slot] = target
+    return replace(ins, targets=tuple(targets))
+
+
+def set_cartesian_values(doc: Document, index: int, slot: int, x_mm, y_mm, z_mm, a_deg, b_deg, c_deg) -> None:
+    """New X Y Z (mm) A B C (deg, KUKA ZYX) for a Cartesian target, in its own frame."""
+    ins = _move_at(doc, index)
+    old = doc.program.resolve(targets_of(ins)[slot])
+    if not isinstance(old, CartesianTarget):
+        raise ValueError(f"line {index + 1}: the target holds axis values, not a Cartesian pose")
+    new = replace(old, pose=Pose.from_kuka_abc(x_mm, y_mm, z_mm, a_deg, b_deg, c_deg))
+    new = _with_hint(doc, new, doc.cell.tool(ins.tool), near=old.joints_hint)
+    set_target(doc, index, slot, new, merge=True)
+
+
+def set_axis_values(doc: Document, index: int, slot: int, axes_deg) -> None:
+    """New axis values as the controller shows them (deg) for a joint target."""
+    ins = _move_at(doc, index)
+    old = doc.program.resolve(targets_of(ins)[slot])
+    if not isinstance(old, JointTarget):
+        raise ValueError(f"line {index + 1}: the target is a Cartesian pose, not axis values")
+    q = doc.robot.from_controller_deg(axes_deg)
+    set_target(doc, index, slot, JointTarget(tuple(float(v) for v in q)), merge=True)
+
+
+def set_frame(doc: Document, index: int, slot: int, frame: str, *, keep_world_pose: bool = True) -> None:
+    """Refer a Cartesian target to another base frame. By default the point stays where it is in
+    the cell (its values change); with keep_world_pose=False the values stay and it moves."""
+    ins = _move_at(doc, index)
+    old = doc.program.resolve(targets_of(ins)[slot])
+    if not isinstance(old, CartesianTarget):
+        raise ValueError(f"line {index + 1}: an axis target has no base frame")
+    if not doc.cell.has_frame(frame):
+        raise ValueError(f"cell {doc.cell.name!r} has no frame {frame!r}")
+    if frame == old.frame:
+        return
+    pose = old.pose
+    if keep_world_pose:
+        pose = doc.cell.frame_pose(frame).inv() @ doc.cell.frame_pose(old.frame) @ old.pose
+    new = _with_hint(doc, replace(old, pose=pose, frame=frame), doc.cell.tool(ins.tool), near=old.joints_hint)
+    set_target(doc, index, slot, new)
+
+
+def set_point_ref(doc: Document, index: int, slot: int, name: str) -> None:
+    """Let line `index` go to another taught point."""
+    ins = _move_at(doc, index)
+    if name not in doc.program.points:
+        raise ValueError(f"the program has no point {name!r}")
+    replace_line(doc, index, _with_slot(ins, slot, PointRef(name)), f"Line {index + 1} goes to {name}")
+
+
+# -- teaching -----------------------------------------------------------------------------------
+
+
+def taught_target(doc: Document, q, frame: str, tool: str) -> CartesianTarget:
+    """The robot's current TCP pose (joint vector q) as a Cartesian target in `frame`."""
+    q = np.asarray(q, dtype=float)
+    world = Pose.from_matrix(doc.placement.base.matrix @ doc.robot.fk_matrix(q)) @ doc.cell.tool(tool).tcp
+    pose = doc.cell.frame_pose(frame).inv() @ world
+    return CartesianTarget(pose, frame, doc.robot.branch(q), tuple(float(v) for v in q))
+
+
+def teach_move(doc: Document, index: int, kind: str, q, *, frame: str | None = None,
+               tool: str | None = None) -> int:
+    """Record a new point at the robot's pose q and insert a PTP or LIN to it at `index`.
+    Tool and base default to those of the move before. Returns the new line's index."""
+    kind = kind.upper()
+    if kind not in ("PTP", "LIN"):
+        raise ValueError("teach a PTP or a LIN; a CIRC needs two points")
+    before = [i for i in doc.program.instructions[:index] if isinstance(i, MOVES)]
+    after = [i for i in doc.program.instructions[index:] if isinstance(i, MOVES)]
+    model = (before[-1:] or after[:1] or [None])[0]
+    tool = tool or (model.tool if model else (doc.cell.tools[0].name if doc.cell.tools else FLANGE))
+    frame = frame or (_frame_of(doc, targets_of(model)[-1]) if model else WORLD)
+    name = new_point_name(doc)
+    ref = PointRef(name)
+    if kind == "PTP":
+        new = Ptp(ref, speed=_typical_speed(doc, Ptp, DEFAULT_PTP_SPEED), tool=tool)
+    else:
+        new = Lin(ref, speed=_typical_speed(doc, Lin, DEFAULT_PATH_SPEED), tool=tool)
+    index = max(0, min(index, len(doc.program.instructions)))
+    with doc.batch(f"Teach {kind} {name}"):
+        doc.execute(SetPoint(name, taught_target(doc, q, frame, tool), (index,), f"Teach {name}"))
+        doc.execute(InsertInstruction(index, new, f"Insert {kind} {name}"))
+    return index
+
+
+def touch_up(doc: Document, index: int, q, slot: int = -1) -> None:
+    """Overwrite a move's point with the robot's pose q (keeping its base frame)."""
+    ins = _move_at(doc, index)
+    slots = targets_of(ins)
+    slot = slot % len(slots)
+    old = doc.program.resolve(slots[slot])
+    if isinstance(old, JointTarget):
+        new = JointTarget(tuple(float(v) for v in q))
+    else:
+        new = taught_target(doc, q, old.frame, ins.tool)
+    set_target(doc, index, slot, new)
+
+
+def insert_logic(doc: Document, index: int, kind: str) -> int:
+    """Insert a WAIT, OUT or comment line with sensible defaults; returns its index."""
+    kind = kind.upper()
+    if kind == "WAIT":
+        instruction = Wait(1.0)
+    elif kind == "OUT":
+        outputs = [s.name for s in doc.cell.signals if s.direction == "out"]
+        if not outputs:
+            raise ValueError(f"cell {doc.cell.name!r} has no output signals")
+        instruction = SetOutput(outputs[0], True)
+    elif kind == "COMMENT":
+        instruction = Comment("")
+    else:
+        raise ValueError(f"unknown line kind {kind!r} (WAIT, OUT or COMMENT)")
+    return insert(doc, index, instruction, f"Insert {kind.lower()} at line {index + 1}")
+
+
+__all__ = [
+    "MOTION_TYPES", "delete", "insert", "insert_logic", "move", "new_point_name", "set_axis_values",
+    "set_cartesian_values", "set_frame", "set_motion_type", "set_orientation", "set_point_ref",
+    "set_speed", "set_target", "set_tool", "set_zone", "start_pose_world", "taught_target",
+    "teach_move", "touch_up",
+]

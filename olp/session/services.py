@@ -1,0 +1,317 @@
+"""The services the editor calls that other packages provide: motion planning (olp.motion),
+checks (olp.sim) and post-processors (olp.post). Each is looked up when first needed; while a
+package is not installed yet, `status()` says why and the GUI disables what depends on it.
+
+Everything here takes a `Snapshot` so it can run in a worker thread.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+from dataclasses import dataclass, field
+
+from olp.session.document import Snapshot
+from olp.session.timeline import Timeline
+
+
+@dataclass(frozen=True)
+class ServiceStatus:
+    name: str
+    available: bool
+    reason: str = ""  # why not, for a tooltip
+
+
+def _lookup(module: str, attribute: str):
+    try:
+        return getattr(importlib.import_module(module), attribute), None
+    except ImportError as err:
+        return None, f"{module} is not installed yet ({err.name or err})"
+    except AttributeError:
+        return None, f"{module} has no {attribute}() yet"
+
+
+def motion_status() -> ServiceStatus:
+    plan, why = _lookup("olp.motion", "plan")
+    return ServiceStatus("motion planner (olp.motion)", plan is not None, why or "")
+
+
+def checks_status() -> ServiceStatus:
+    check, why = _checker()
+    return ServiceStatus("checks (olp.sim)", check is not None, why or "")
+
+
+# -- planning -----------------------------------------------------------------------------------
+
+
+@dataclass
+class PlanResult:
+    """A timeline, or the error that stopped planning (with the line it points at)."""
+
+    version: int
+    timeline: Timeline | None = None
+    error: str | None = None
+    error_instruction: int | None = None
+    error_time: float | None = None
+    warnings: list = field(default_factory=list)
+    preview: bool = False
+    partial: bool = False  # the timeline stops before error_instruction (planned up to there)
+
+    @property
+    def ok(self) -> bool:
+        return self.timeline is not None and self.error is None
+
+
+def _call(function, *args, **options):
+    """Call `function`, passing only the keyword options its signature accepts."""
+    try:
+        accepted = inspect.signature(function).parameters
+    except (TypeError, ValueError):
+        return function(*args)
+    if any(p.kind is p.VAR_KEYWORD for p in accepted.values()):
+        return function(*args, **options)
+    return function(*args, **{k: v for k, v in options.items() if k in accepted})
+
+
+def plan(snap: Snapshot, override: float = 1.0) -> PlanResult:
+    """Plan the snapshot's program; without olp.motion, a labelled preview."""
+    from olp.errors import OlpError
+
+    result = PlanResult(snap.version)
+    if not snap.program.moves():
+        result.error = "the program has no motion instructions"
+        return result
+    planner, _ = _lookup("olp.motion", "plan")
+    try:
+        if planner is None:
+            from olp.session.preview import preview
+
+            trajectory, result.preview = preview(snap), True
+        else:
+            trajectory = _call(planner, snap.program, snap.cell, override=override)
+        result.timeline = Timeline(trajectory, snap, preview=result.preview)
+        result.warnings = result.timeline.warnings
+    except OlpError as err:
+        result.error = err.message
+        result.error_instruction = getattr(err, "instruction", None)
+        result.error_time = getattr(err, "time", None)
+        _plan_up_to_error(planner, snap, override, result)
+    except (ValueError, KeyError) as err:  # a program the planner cannot take, said plainly
+        result.error = str(err)
+    return result
+
+
+def _plan_up_to_error(planner, snap: Snapshot, override: float, result: PlanResult) -> None:
+    """Plan the lines before the failing one, so the robot can still be shown up to there."""
+    from olp.errors import OlpError
+    from olp.program.program import Program
+
+    stop = result.error_instruction
+    if planner is None or not stop:
+        return
+    p = snap.program
+    head = Program(p.name, list(p.instructions[:stop]), dict(p.points), p.robot, p.description)
+    if not head.moves():
+        return
+    try:
+        trajectory = _call(planner, head, snap.cell, override=override)
+        partial = Snapshot(snap.cell, head, snap.placement, snap.robot, snap.version)
+        result.timeline = Timeline(trajectory, partial)
+        result.partial = True
+    except (OlpError, ValueError, KeyError):
+        return
+
+
+# -- checks -------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class IssueView:
+    """One problem found by the checks, as the check panel lists it."""
+
+    kind: str
+    severity: str  # "error" | "warning" | "info"
+    message: str
+    instruction: int | None = None
+    time: float | None = None
+    bodies: tuple[str, ...] = ()
+    links: tuple[str, ...] = ()
+    source: str = ""
+
+
+@dataclass
+class CheckOutcome:
+    version: int
+    issues: list[IssueView] = field(default_factory=list)
+    cycle_time: float | None = None
+    cancelled: bool = False
+    error: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None and not any(i.severity == "error" for i in self.issues)
+
+
+class Cancelled(Exception):
+    """Raised inside a progress callback to stop a running check."""
+
+
+def _checker():
+    return _lookup("olp.sim.checks", "check_program")
+
+
+def run_checks(snap: Snapshot, progress=None, cancelled=None, trajectory=None) -> CheckOutcome:
+    """Run olp.sim's checks; with `trajectory` (the plan on screen, if current) it is checked as
+    it is, else the checks plan the program themselves. `progress(fraction)` is called as they
+    go; `cancelled()` returning True stops them at the next progress report."""
+    from olp.errors import OlpError
+
+    outcome = CheckOutcome(snap.version)
+    check_program, why = _checker()
+    if check_program is None:
+        outcome.error = why
+        return outcome
+
+    def report(fraction, *_):
+        if cancelled is not None and cancelled():
+            raise Cancelled()
+        if progress is not None:
+            progress(float(fraction))
+
+    try:
+        if trajectory is not None:
+            from olp.sim.checks import check_path
+            from olp.sim.path import JointPath
+
+            path = JointPath.from_trajectory(trajectory, snap.program)
+            result = check_path(snap.cell, snap.program, path, progress=report,
+                                planning_warnings=tuple(getattr(trajectory, "warnings", ()) or ()))
+        else:
+            result = check_program(snap.cell, snap.program, progress=report)
+    except Cancelled:
+        outcome.cancelled = True
+        return outcome
+    except OlpError as err:
+        outcome.error = str(err)
+        return outcome
+    outcome.issues = [_issue_view(i) for i in result.issues]
+    outcome.cycle_time = getattr(result, "cycle_time", None)
+    return outcome
+
+
+def _issue_view(issue) -> IssueView:
+    bodies = getattr(issue, "bodies", None) or ()
+    links = getattr(issue, "links", None) or ()
+    source = getattr(issue, "source", None)
+    return IssueView(
+        kind=str(getattr(issue, "kind", "issue")),
+        severity=str(getattr(issue, "severity", "error")).lower(),
+        message=str(getattr(issue, "message", issue)),
+        instruction=getattr(issue, "instruction", None),
+        time=getattr(issue, "time", None),
+        bodies=tuple(str(b) for b in bodies if b),
+        links=tuple(str(x) for x in links if x),
+        source="" if source is None else str(source),
+    )
+
+
+# -- post-processors ----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PostInfo:
+    """An installed post-processor as the export dialog lists it."""
+
+    name: str
+    vendor: str = ""
+    language: str = ""
+    description: str = ""
+    suffixes: tuple[str, ...] = ()
+    styles: tuple[str, ...] = ("default",)
+    settings: dict = field(default_factory=dict)  # name -> default value
+    error: str | None = None  # it is registered but fails to load
+
+
+def _registry():
+    try:
+        from olp.post import registry
+    except ImportError as err:
+        return None, f"olp.post is not installed yet ({err.name or err})"
+    return registry, None
+
+
+def post_processors() -> list[PostInfo]:
+    """Every registered post-processor; the broken ones carry the reason in `error`."""
+    from olp.errors import OlpError
+
+    registry, _ = _registry()
+    if registry is None:
+        return []
+    out = []
+    for name in registry.plugins():
+        try:
+            post = registry.load(name)
+        except OlpError as err:
+            out.append(PostInfo(name, error=err.message))
+            continue
+        out.append(PostInfo(name, str(getattr(post, "vendor", "")), str(getattr(post, "language", "")),
+                            str(getattr(post, "description", "")), tuple(getattr(post, "suffixes", ())),
+                            tuple(getattr(post, "styles", ("default",))), dict(getattr(post, "settings", {}))))
+    return out
+
+
+def post_status() -> ServiceStatus:
+    registry, why = _registry()
+    name = "post-processors (olp.post)"
+    if registry is None:
+        return ServiceStatus(name, False, why)
+    posts = post_processors()
+    if not any(p.error is None for p in posts):
+        reasons = "; ".join(p.error for p in posts if p.error) or "none is registered"
+        return ServiceStatus(name, False, f"no post-processor loads yet: {reasons}")
+    return ServiceStatus(name, True)
+
+
+def default_post(snap: Snapshot) -> str | None:
+    """The post-processor for the robot's controller language (KRL -> kuka_krl, ...)."""
+    registry, _ = _registry()
+    if registry is None:
+        return None
+    return registry.for_language(getattr(snap.robot.controller, "language", ""))
+
+
+@dataclass
+class ExportPreview:
+    """What a post-processor would write: file name -> text, its issues, and the result to write."""
+
+    files: dict[str, str]
+    issues: list[IssueView] = field(default_factory=list)
+    error: str | None = None
+    main: str | None = None
+    result: object = None
+
+    def write(self, folder) -> list:
+        """Write the files into `folder` in the controller's encoding and line ends."""
+        if self.result is None:
+            raise ValueError("nothing to write: the export failed")
+        return self.result.write(folder)
+
+
+def export_preview(snap: Snapshot, post_name: str, style: str | None = None, settings: dict | None = None,
+                   trajectory=None) -> ExportPreview:
+    """Run a post-processor on the snapshot without writing anything."""
+    from olp.errors import OlpError
+
+    registry, why = _registry()
+    if registry is None:
+        return ExportPreview({}, error=why)
+    try:
+        from olp.post.api import ExportOptions
+
+        post = registry.load(post_name)
+        options = ExportOptions(style=style, settings=dict(settings or {}))
+        result = _call(post.export, snap.program, snap.cell, options, trajectory=trajectory)
+    except (OlpError, ValueError) as err:
+        return ExportPreview({}, error=getattr(err, "message", str(err)))
+    issues = [_issue_view(i) for i in getattr(result, "issues", [])]
+    return ExportPreview(dict(result.files), issues, main=getattr(result, "main", None), result=result)

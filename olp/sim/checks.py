@@ -1,0 +1,315 @@
+"""Check a program in its cell: plan it, then every check along the trajectory, into a CheckReport.
+
+    report = check_program(cell, program)            # plans with olp.motion
+    report = check_path(cell, program, path)          # an already planned JointPath
+
+Problems are collected, never raised: a program that cannot be planned gives a 'planning' issue
+(and the target reachability is still checked); bad arguments raise at once.
+"""
+
+from __future__ import annotations
+
+import math
+import time as clock
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from olp.program.validate import label
+from olp.sim import motion_checks
+from olp.sim.path import JointPath
+from olp.sim.reach import reach_issues
+from olp.sim.report import CheckReport, Issue
+from olp.sim.sweep import SweepOptions
+
+
+@dataclass(frozen=True)
+class CheckOptions:
+    clearance: float = 0.002  # m: nearer than this is a warning
+    joint_margin: float = math.radians(1.0)  # rad: nearer a joint limit than this is a warning
+    speed_tolerance: float = 0.01  # fraction above a joint's speed/acceleration limit tolerated
+    singularity: dict = field(default_factory=lambda: {
+        "wrist": math.radians(5.0), "shoulder": 0.05, "elbow": math.radians(5.0)})
+    max_cycle_time: float | None = None  # s: longer is an error
+    collisions: bool = True
+    sweep: SweepOptions | None = None  # details of the collision sweep (clearance taken from above)
+
+    def sweep_options(self) -> SweepOptions:
+        return replace(self.sweep or SweepOptions(), clearance=self.clearance)
+
+
+def check_program(cell, program, options: CheckOptions | None = None, *, progress=None) -> CheckReport:
+    """Plan `program` with olp.motion and check it; `progress(fraction)` is called now and then."""
+    from olp.errors import OlpError
+
+    options = options or CheckOptions()
+    started = clock.perf_counter()
+    try:
+        path, warnings = plan_path(program, cell)
+        planned = clock.perf_counter()
+    except OlpError as err:
+        if not _is_motion_error(err):
+            raise
+        index = getattr(err, "instruction", None)
+        issue = Issue("error", "planning", err.message, index, getattr(err, "time", None),
+                      _source(program, index), details={"motion_kind": getattr(err, "kind", "motion"),
+                                                        "hint": err.hint, **getattr(err, "details", {})})
+        report = _check_before(cell, program, index, options, progress)
+        report.issues = _labelled(program, _ordered([issue] + [i for i in report.issues if i.kind != "cycle_time"]))
+        report.cycle_time = None
+        report.stats["seconds"] = clock.perf_counter() - started
+        return report
+    report = check_path(cell, program, path, options, progress=progress, planning_warnings=warnings)
+    report.stats["planning_seconds"] = planned - started
+    report.stats["seconds"] = clock.perf_counter() - started
+    return report
+
+
+def _check_before(cell, program, index, options, progress) -> CheckReport:
+    """Everything before the instruction planning failed at (if that part plans), plus the reach
+    of every target."""
+    from dataclasses import replace as changed
+
+    from olp.errors import OlpError
+
+    report = None
+    if index:
+        head = changed(program, instructions=program.instructions[:index])
+        try:
+            path, warnings = plan_path(head, cell)
+        except OlpError:
+            path = None
+        if path is not None:
+            report = check_path(cell, head, path, options, progress=progress, planning_warnings=warnings)
+            report.issues = [i for i in report.issues if i.kind != "reach"]
+            report.notes.append(f"planning stopped at {label(program, index)}: checked the instructions "
+                                "before it")
+    if report is None:
+        report = _report(cell, program)
+    report.program = program.name
+    report.issues += _reach(cell, program, None)
+    return report
+
+
+def check_path(cell, program, path: JointPath, options: CheckOptions | None = None, *, progress=None,
+               planning_warnings=()) -> CheckReport:
+    """Every check along an already planned path."""
+    options = options or CheckOptions()
+    started = clock.perf_counter()
+    report = _report(cell, program)
+    placement = cell.robot(program.robot)
+    robot = _robot(placement)
+    where = _where(program, path)
+    issues = [_planning_warning(program, w) for w in planning_warnings]
+    issues += _reach(cell, program, path)  # planners may arrive in another configuration
+    issues += motion_checks.joint_limit_issues(robot, path, options.joint_margin, where)
+    issues += motion_checks.speed_issues(robot, path, options.speed_tolerance, where)
+    issues += motion_checks.singularity_issues(robot, path, options.singularity, where)
+    if options.collisions:
+        issues += _collision_issues(cell, program, path, options, progress, report)
+    duration = path.duration
+    report.cycle_time = duration
+    if options.max_cycle_time is not None and duration > options.max_cycle_time:
+        issues.append(Issue("error", "cycle_time", f"cycle time {duration:.2f} s is longer than the "
+                            f"required {options.max_cycle_time:.2f} s", time=duration,
+                            details={"seconds": duration, "limit": options.max_cycle_time}))
+    else:
+        issues.append(Issue("info", "cycle_time", f"cycle time {duration:.2f} s", time=duration,
+                            details={"seconds": duration}))
+    report.issues = _labelled(program, _ordered(issues))
+    report.timing = instruction_timing(program, path)
+    report.stats.update(samples=len(path.t), seconds=clock.perf_counter() - started)
+    return report
+
+
+def plan_path(program, cell) -> tuple[JointPath, tuple]:
+    """Plan with olp.motion from the program's first point; (path, the planner's warnings).
+    Raises its MotionError."""
+    trajectory, warnings = plan_trajectory(program, cell)
+    return JointPath.from_trajectory(trajectory, program), warnings
+
+
+def plan_trajectory(program, cell):
+    """(olp.motion Trajectory, its warnings) of the cycle, which starts at `start_joints`."""
+    from olp.motion import plan
+
+    start = start_joints(program, cell)
+    trajectory = plan(program, cell, start=start)
+    first = _first_move(program)
+    warnings = tuple(w for w in trajectory.warnings  # the first PTP goes nowhere by design
+                     if not (start is not None and w.kind == "zero_length_move" and w.instruction == first))
+    return trajectory, warnings
+
+
+def start_joints(program, cell) -> np.ndarray | None:
+    """Where the cycle starts: at the target of the first move if that is a PTP (the move to it
+    from wherever the robot stands is not part of the cycle), else at the robot's home (None)."""
+    from olp.program.instructions import Ptp
+    from olp.program.targets import JointTarget
+
+    index = _first_move(program)
+    if index is None or not isinstance(program.instructions[index], Ptp):
+        return None
+    ins = program.instructions[index]
+    target = program.resolve(ins.target)
+    placement = cell.robot(program.robot)
+    robot = _robot(placement)
+    if isinstance(target, JointTarget):
+        q = np.asarray(target.joints, dtype=float)
+        return q if q.shape == (robot.dof,) and robot.within_limits(q) else None
+    from olp.sim.reach import tool0_target
+
+    hint = robot.home if target.joints_hint is None else np.asarray(target.joints_hint)
+    result = robot.ik(tool0_target(cell, placement, target, ins.tool), near=hint, branch=target.branch)
+    return result.best if result else None
+
+
+def _first_move(program) -> int | None:
+    from olp.program.instructions import MOVES
+
+    return next((i for i, ins in enumerate(program.instructions) if isinstance(ins, MOVES)), None)
+
+
+def _is_motion_error(err) -> bool:
+    try:
+        from olp.motion.errors import MotionError
+    except ImportError:
+        return False
+    return isinstance(err, MotionError)
+
+
+# -- collisions ----------------------------------------------------------------------------------
+
+
+def _collision_issues(cell, program, path, options, progress, report) -> list[Issue]:
+    from olp.sim.carry import carry_phases
+    from olp.sim.sweep import sweep
+    from olp.sim.world import World
+
+    sweep_options = options.sweep_options()
+    tools = sorted({getattr(ins, "tool", None) for ins in program.instructions} - {None})
+    with World(cell, program.robot, tools=tools) as world:
+        report.notes += world.notes
+        phases = carry_phases(world, path, program, sweep_options.rest_depth)
+        duration = max(path.duration, 1e-9)
+        tick = None if progress is None else (lambda now: progress(min(1.0, (now - path.t[0]) / duration)))
+        result = sweep(world, path, phases, sweep_options, tick)
+        reach = _joint_reach(world)
+    report.stats.update(states=result.states, queries=result.queries)
+    issues = []
+    collided = [e for e in result.episodes if e.kind == "collision"]
+    for episode in result.episodes:
+        if episode.kind == "clearance" and any(
+                c.pair.key == episode.pair.key and c.start <= episode.end + 1e-6 and episode.start <= c.end + 1e-6
+                for c in collided):
+            continue  # the approach to or the exit from a collision reported already
+        issues.append(_episode_issue(episode, sweep_options, path, program))
+    sampling = motion_checks.sampling_issue(path, reach)
+    if sampling is not None:
+        issues.append(sampling)
+    return issues
+
+
+def _joint_reach(world) -> np.ndarray:
+    """Per joint, how far the farthest point it moves is from its axis (for the sampling check)."""
+    from olp.sim.bounds import ArmBounds
+
+    bounds = ArmBounds(world.robot)
+    points = np.vstack([p for p in bounds.link_points().values() if len(p)])
+    return bounds.coefficients(points, world.robot.dof)
+
+
+def _episode_issue(episode, options: SweepOptions, path: JointPath, program) -> Issue:
+    pair = episode.pair
+    a, b = pair.a.label, pair.b.label
+    details = {"category": pair.category, "start": episode.start, "end": episode.end,
+               "worst_time": episode.time, "point": [float(v) for v in episode.point]}
+    if episode.kind == "collision":
+        depth = -episode.distance
+        details["depth_m"] = depth
+        message = (f"{a} collides with {b} ({pair.category}), {depth * 1000:.1f} mm deep, "
+                   f"from {episode.start:.3f} s to {episode.end:.3f} s")
+        at, severity = episode.start, "error"
+    else:
+        details["clearance_m"] = episode.distance
+        message = (f"{a} passes {b} at {episode.distance * 1000:.1f} mm "
+                   f"(clearance margin {options.clearance * 1000:.1f} mm) at {episode.time:.3f} s")
+        at, severity = episode.time, "warning"
+    index = path.instruction_at(at)
+    return Issue(severity, episode.kind, message, index, at, _source(program, index),
+                 bodies=pair.bodies, links=pair.links, details=details)
+
+
+# -- bookkeeping ---------------------------------------------------------------------------------
+
+
+def _robot(placement):
+    from olp.robot.library import load_robot
+
+    return load_robot(placement.model)
+
+
+def _report(cell, program) -> CheckReport:
+    placement = cell.robot(program.robot)
+    return CheckReport(cell=cell.name, program=program.name, robot=placement.name)
+
+
+def _reach(cell, program, path) -> list[Issue]:
+    placement = cell.robot(program.robot)
+
+    def where(index):
+        span = path.span(index) if path is not None else None
+        return index, (span[0] if span else None), _source(program, index)
+
+    return reach_issues(program, cell, placement, _robot(placement), where)
+
+
+def _where(program, path: JointPath):
+    def where(time: float):
+        index = path.instruction_at(time)
+        return index, float(time), _source(program, index)
+
+    return where
+
+
+def _source(program, index: int | None) -> str | None:
+    if index is None or not 0 <= index < len(program.instructions):
+        return None
+    source = getattr(program.instructions[index], "source", None)
+    return str(source) if source is not None and str(source) else None
+
+
+def _planning_warning(program, warning) -> Issue:
+    index = getattr(warning, "instruction", None)
+    return Issue("warning", "planning", getattr(warning, "message", str(warning)), index,
+                 getattr(warning, "time", None), _source(program, index),
+                 details={"motion_kind": getattr(warning, "kind", "")})
+
+
+def _labelled(program, issues: list[Issue]) -> list[Issue]:
+    """Prefix each message with its instruction as the pendant numbers it ('LIN #9: ...')."""
+    out = []
+    for issue in issues:
+        if issue.instruction is not None and 0 <= issue.instruction < len(program.instructions):
+            prefix = label(program, issue.instruction)
+            if not issue.message.startswith(prefix):
+                issue = replace(issue, message=f"{prefix}: {issue.message}")
+        out.append(issue)
+    return out
+
+
+def _ordered(issues: list[Issue]) -> list[Issue]:
+    rank = {"error": 0, "warning": 1, "info": 2}
+    return sorted(issues, key=lambda i: (rank[i.severity], i.time if i.time is not None else -1.0))
+
+
+def instruction_timing(program, path: JointPath) -> list[dict]:
+    """Start and end (s) of each instruction; instructions without samples take no time."""
+    rows, now = [], float(path.t[0])
+    for index in range(len(program.instructions)):
+        span = path.span(index)
+        start, end = (now, now) if span is None else span
+        rows.append({"index": index, "label": label(program, index), "start": start, "end": end,
+                     "duration": end - start})
+        now = end
+    return rows

@@ -1,0 +1,126 @@
+"""Can the robot reach every target of a program, in the configuration the target asks for?
+
+Pure kinematics (no trajectory needed), so it also runs when planning fails. For a target that is
+not reachable as asked, the issue lists the configurations that do reach it (branch, KUKA S/T,
+ABB cf and the axis values), or says that only the joint limits or the workspace are in the way.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from olp.program.instructions import MOVES, targets_of
+from olp.program.targets import CartesianTarget, JointTarget, PointRef
+from olp.sim.report import Issue
+
+
+def tool0_target(cell, placement, target: CartesianTarget, tool: str, _frames=None) -> np.ndarray:
+    """The flange pose (4x4, robot base frame) that puts the tool's TCP on a Cartesian target."""
+    frames = {} if _frames is None else _frames  # a cache of 4x4 matrices, by name
+    for key, make in (("base", lambda: np.linalg.inv(placement.base.matrix)),
+                      (f"frame {target.frame}", lambda: cell.frame_pose(target.frame).matrix),
+                      (f"tool {tool}", lambda: np.linalg.inv(cell.tool(tool).tcp.matrix))):
+        if key not in frames:
+            frames[key] = make()
+    return frames["base"] @ frames[f"frame {target.frame}"] @ target.pose.matrix @ frames[f"tool {tool}"]
+
+
+def reach_issues(program, cell, placement, robot, where) -> list[Issue]:
+    """One issue per instruction target the robot cannot take as programmed."""
+    issues, frames = [], {}
+    for index, ins in enumerate(program.instructions):
+        if not isinstance(ins, MOVES):
+            continue
+        for k, ref in enumerate(targets_of(ins)):
+            target = program.resolve(ref)
+            name = f"point {ref.name!r}" if isinstance(ref, PointRef) else f"target {k + 1}"
+            if isinstance(target, JointTarget):
+                issue = _joint_target(robot, target, name)
+            else:
+                issue = _cartesian_target(cell, placement, robot, target, ins.tool, name, frames)
+            if issue is not None:
+                message, details = issue
+                details["target"] = ref.name if isinstance(ref, PointRef) else k
+                instruction, time, source = where(index)
+                issues.append(Issue("error", "reach", message, instruction, time, source, details=details))
+    return issues
+
+
+def _joint_target(robot, target: JointTarget, name: str):
+    q = np.asarray(target.joints)
+    if len(q) != robot.dof:
+        return f"{name} has {len(q)} axis values, the robot has {robot.dof}", {}
+    outside = [j for j in range(robot.dof) if not robot.lower[j] <= q[j] <= robot.upper[j]]
+    if not outside:
+        return None
+    axes = robot.axis_names or robot.joint_names
+    deg = robot.to_controller_deg(q)
+    text = ", ".join(f"{axes[j]} = {deg[j]:.1f} deg" for j in outside)
+    return f"{name} is outside the joint limits ({text})", {"joints": [robot.joint_names[j] for j in outside]}
+
+
+def _cartesian_target(cell, placement, robot, target: CartesianTarget, tool: str, name: str, frames):
+    pose = tool0_target(cell, placement, target, tool, frames)
+    near = robot.home if target.joints_hint is None else np.asarray(target.joints_hint)
+    if len(near) != robot.dof:
+        near = robot.home
+    asked = target.branch
+    if robot.ik(pose, near=near, branch=asked):
+        return None
+    other = robot.ik(pose, near=near)
+    if other:
+        alternatives = [_describe(robot, q, b) for q, b in zip(other.solutions, other.branches)]
+        seen, unique = set(), []
+        for alt in alternatives:  # one line per branch: the nearest turn of each
+            if alt["branch"] not in seen:
+                seen.add(alt["branch"])
+                unique.append(alt)
+        listing = "; ".join(f"{a['branch']} ({a['kuka']}, ABB cf {a['abb']})" for a in unique)
+        return (f"{name} cannot be reached as {_branch_text(asked)}; reachable as: {listing}",
+                {"asked": _branch_text(asked), "alternatives": unique})
+    if robot.ik(pose, near=near, within_limits=False):
+        return (f"{name} is inside the workspace but needs joints beyond their limits",
+                {"reason": "joint_limits"})
+    distance = _beyond(robot, pose)
+    beyond = f" (about {distance * 1000:.0f} mm too far)" if distance else ""
+    return f"{name} is outside the robot's workspace{beyond}", {"reason": "workspace"}
+
+
+def _describe(robot, q, branch) -> dict:
+    flags = robot.config_flags(q)
+    return {"branch": _branch_text(branch), "kuka": f"S {flags.kuka.s} T {flags.kuka.t}",
+            "abb": str(flags.abb), "axes_deg": [round(float(v), 3) for v in robot.to_controller_deg(q)]}
+
+
+def _branch_text(branch) -> str:
+    return "any configuration" if branch is None else f"{branch.shoulder}/{branch.elbow}/{branch.wrist}"
+
+
+def _beyond(robot, pose: np.ndarray) -> float | None:
+    """For arms with a spherical wrist: how far the wrist centre is beyond the arm's reach."""
+    if robot.opw is None or not robot.controller.reach_m:
+        return None
+    centre = pose[:3, :3] @ robot.opw.wrist_in_flange + pose[:3, 3]
+    shoulders = []
+    for q1 in np.linspace(-math.pi, math.pi, 180, endpoint=False):  # axis 2 circles axis 1
+        q = np.array(robot.home, dtype=float)
+        q[0] = q1
+        shoulders.append(robot.chain.fk_frames(q)[0][1][:3, 3])
+    nearest = float(np.min(np.linalg.norm(np.array(shoulders) - centre, axis=1)))
+    excess = nearest - _arm_reach(robot)
+    return excess if excess > 0 and math.isfinite(excess) else None
+
+
+def _arm_reach(robot) -> float:
+    """Longest shoulder-to-wrist-centre distance over the elbow's range (sampled)."""
+    frames, _ = robot.chain.fk_frames(robot.home)
+    best = 0.0
+    for q3 in np.linspace(robot.lower[2], robot.upper[2], 181):
+        q = np.array(robot.home, dtype=float)
+        q[2] = q3
+        f, flange = robot.chain.fk_frames(q)
+        centre = flange[:3, :3] @ robot.opw.wrist_in_flange + flange[:3, 3]
+        best = max(best, float(np.linalg.norm(centre - f[1][:3, 3])))
+    return best

@@ -1,0 +1,167 @@
+"""The result of checking a program: `Issue`s collected in a `CheckReport`, written as text, JSON
+(schema: `report_schema.md` next to this file) or JUnit XML for CI systems."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+SEVERITIES = ("error", "warning", "info")
+SCHEMA_VERSION = 1
+# Every check, in report order; JUnit shows one test case per check.
+CHECKS = {
+    "planning": "the program can be planned",
+    "reach": "every target is reachable in its configuration",
+    "joint_limit": "joints stay inside their limits",
+    "singularity": "no pass near a singularity",
+    "joint_speed": "joint speeds and accelerations within the robot's limits",
+    "collision": "no collision and enough clearance",
+    "cycle_time": "cycle time",
+    "sampling": "the trajectory is sampled densely enough",
+}
+KIND_CHECK = {"joint_acceleration": "joint_speed", "clearance": "collision", "joint_limit_margin": "joint_limit"}
+
+
+@dataclass(frozen=True)
+class Issue:
+    """One finding. `instruction` is the index in the program (shown from 1 as 'LIN #4'), `time`
+    the time on the trajectory (s), `source` 'file:line'; `bodies`/`links` name a collision's pair."""
+
+    severity: str
+    kind: str
+    message: str
+    instruction: int | None = None
+    time: float | None = None
+    source: str | None = None
+    bodies: tuple[str, ...] = ()
+    links: tuple[str | None, ...] = ()
+    details: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.severity not in SEVERITIES:
+            raise ValueError(f"severity must be one of {SEVERITIES}, not {self.severity!r}")
+
+    @property
+    def check(self) -> str:
+        return KIND_CHECK.get(self.kind, self.kind)
+
+    def line(self) -> str:
+        """'error  collision  deburr.xml:46  t=4.213 s  LIN #9: ...'"""
+        where = self.source or "-"
+        when = f"t={self.time:.3f} s" if self.time is not None else ""
+        return f"{self.severity:<7} {self.kind:<18} {where}  {when}  {self.message}".rstrip()
+
+    def to_dict(self) -> dict:
+        return {
+            "severity": self.severity,
+            "kind": self.kind,
+            "check": self.check,
+            "message": self.message,
+            "instruction": self.instruction,
+            "time": None if self.time is None else round(float(self.time), 6),
+            "source": self.source,
+            "bodies": list(self.bodies),
+            "links": list(self.links),
+            "details": _plain(self.details),
+        }
+
+
+@dataclass
+class CheckReport:
+    cell: str
+    program: str
+    robot: str
+    issues: list[Issue] = field(default_factory=list)
+    cycle_time: float | None = None  # s; None when the program could not be planned
+    timing: list[dict] = field(default_factory=list)  # per instruction: index, label, start, end
+    notes: list[str] = field(default_factory=list)  # how the check was made (approximations)
+    stats: dict = field(default_factory=dict)  # samples, states, queries, seconds
+
+    @property
+    def ok(self) -> bool:
+        return not self.errors
+
+    @property
+    def errors(self) -> list[Issue]:
+        return [i for i in self.issues if i.severity == "error"]
+
+    @property
+    def warnings(self) -> list[Issue]:
+        return [i for i in self.issues if i.severity == "warning"]
+
+    def of_kind(self, kind: str) -> list[Issue]:
+        return [i for i in self.issues if i.kind == kind]
+
+    def summary(self) -> str:
+        verdict = "OK" if self.ok else "FAILED"
+        counts = f"{len(self.errors)} error{'s' * (len(self.errors) != 1)}, " \
+                 f"{len(self.warnings)} warning{'s' * (len(self.warnings) != 1)}"
+        cycle = f", cycle time {self.cycle_time:.2f} s" if self.cycle_time is not None else ""
+        return f"{self.program} on {self.cell}: {verdict} ({counts}{cycle})"
+
+    # -- outputs ---------------------------------------------------------------------------------
+
+    def to_text(self, *, infos: bool = False) -> str:
+        shown = [i for i in self.issues if infos or i.severity != "info"]
+        lines = [self.summary()] + ["  " + i.line() for i in shown]
+        lines += [f"  note: {n}" for n in self.notes] if infos else []
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict:
+        return {
+            "schema": SCHEMA_VERSION,
+            "ok": self.ok,
+            "cell": self.cell,
+            "program": self.program,
+            "robot": self.robot,
+            "cycle_time": None if self.cycle_time is None else round(self.cycle_time, 6),
+            "counts": {s: sum(i.severity == s for i in self.issues) for s in SEVERITIES},
+            "issues": [i.to_dict() for i in self.issues],
+            "timing": _plain(self.timing),
+            "notes": list(self.notes),
+            "stats": _plain(self.stats),
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2, allow_nan=False)
+
+    def to_junit(self) -> bytes:
+        """One <testsuite> per program, one <testcase> per check; errors are failures."""
+        from lxml import etree
+
+        suites = etree.Element("testsuites", name="olp check")
+        suite = etree.SubElement(suites, "testsuite", name=f"{self.cell}.{self.program}")
+        failures = 0
+        for check, title in CHECKS.items():
+            case = etree.SubElement(suite, "testcase", name=f"{check}: {title}",
+                                    classname=f"olp.{self.cell}.{self.program}")
+            found = [i for i in self.issues if i.check == check]
+            errors = [i for i in found if i.severity == "error"]
+            if errors:
+                failures += 1
+                failure = etree.SubElement(case, "failure", type=check, message=errors[0].message)
+                failure.text = "\n".join(i.line() for i in errors)
+            others = [i for i in found if i.severity != "error"]
+            if others:
+                etree.SubElement(case, "system-out").text = "\n".join(i.line() for i in others)
+            if check == "cycle_time" and self.cycle_time is not None:
+                case.set("time", f"{self.cycle_time:.3f}")
+        count = str(len(CHECKS))
+        for element in (suites, suite):
+            element.set("tests", count)
+            element.set("failures", str(failures))
+            element.set("errors", "0")
+        return etree.tostring(suites, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
+def _plain(value):
+    """JSON-safe copy: numpy scalars and arrays to Python numbers, tuples to lists."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "tolist"):
+        return _plain(value.tolist())
+    if isinstance(value, float):
+        return round(value, 9) if value == value and abs(value) != float("inf") else None
+    return value

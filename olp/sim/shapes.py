@@ -1,0 +1,158 @@
+"""Collision geometry of cell bodies as PyBullet can use it exactly: convex pieces (and, for static
+bodies only, concave triangle meshes).
+
+A mesh is split into the solids it was built from (faces joined through shared edges; solids that
+merely touch at a vertex stay apart). A closed convex solid becomes its convex hull, which is exact.
+A non-convex solid becomes a concave triangle mesh on a static body (exact surface), or its convex
+hull on a moving one (bigger than the solid: may report contacts that are not there, never misses
+one). Round primitives become polygons drawn around the true shape, for the same reason.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from olp.cell.shapes import Box, Cylinder, Mesh, Sphere
+
+ROUND_SIDES = 48  # facets around cylinders
+CONVEX_TOLERANCE = 1e-6  # relative to the solid's size
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One solid in its body's frame (m). `faces` is set only for a concave triangle mesh."""
+
+    vertices: np.ndarray
+    faces: np.ndarray | None = None
+
+    @property
+    def convex(self) -> bool:
+        return self.faces is None
+
+
+def shape_pieces(shape, mesh_file: Path | None = None, *, moving: bool) -> tuple[list[Piece], int]:
+    """(pieces, number of non-convex solids) for a cell Shape; `mesh_file` is the resolved path."""
+    if isinstance(shape, Box):
+        half = np.asarray(shape.size) / 2.0
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+        return [Piece(corners * half)], 0
+    if isinstance(shape, Cylinder):
+        return [Piece(_prism(shape.radius, shape.length))], 0
+    if isinstance(shape, Sphere):
+        return [Piece(_ball(shape.radius))], 0
+    if isinstance(shape, Mesh):
+        if mesh_file is None:
+            raise ValueError("a mesh shape needs its file path")
+        return mesh_pieces(str(mesh_file), shape.scale, moving)
+    raise TypeError(f"not a shape: {shape!r}")
+
+
+def _prism(radius: float, length: float) -> np.ndarray:
+    outer = radius / np.cos(np.pi / ROUND_SIDES)  # the polygon's sides touch the circle
+    angles = np.arange(ROUND_SIDES) * 2 * np.pi / ROUND_SIDES
+    ring = np.c_[outer * np.cos(angles), outer * np.sin(angles)]
+    return np.vstack([np.c_[ring, np.full(ROUND_SIDES, z)] for z in (-length / 2, length / 2)])
+
+
+def _ball(radius: float) -> np.ndarray:
+    import trimesh
+
+    ball = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+    inner = np.min(np.abs(np.einsum("ij,ij->i", ball.face_normals, ball.triangles[:, 0])))
+    return ball.vertices * (radius / inner)
+
+
+@lru_cache(maxsize=64)
+def mesh_pieces(path: str, scale: float, moving: bool) -> tuple[list[Piece], int]:
+    mesh = load_mesh(path, scale)
+    pieces, concave = [], 0
+    for solid in split_solids(mesh.vertices, mesh.faces):
+        vertices, faces = solid
+        if is_convex_solid(vertices, faces):
+            pieces.append(Piece(vertices))
+        else:
+            concave += 1
+            pieces.append(Piece(vertices) if moving else Piece(vertices, faces))
+    return pieces, concave
+
+
+def load_mesh(path: str, scale: float):
+    """A mesh file as one trimesh in metres, with coincident vertices merged."""
+    import trimesh
+
+    mesh = trimesh.load(path, force="mesh", process=True)
+    mesh = trimesh.Trimesh(vertices=np.asarray(mesh.vertices) * scale, faces=mesh.faces, process=True)
+    mesh.merge_vertices()
+    return mesh
+
+
+def split_solids(vertices: np.ndarray, faces: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Groups of faces joined through edges that only they share, each with its own vertices."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    first = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)[1]
+    faces = faces[np.sort(first)]  # a face written twice (two solids sharing a wall) counts once
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    owner = np.repeat(np.arange(len(faces)), 3)
+    _, edge_id, uses = np.unique(edges, axis=0, return_inverse=True, return_counts=True)
+    edge_id = edge_id.ravel()
+    # only edges between exactly two faces join them: solids that share an edge stay apart
+    keep = uses[edge_id] == 2
+    incidence = coo_matrix((np.ones(int(keep.sum())), (owner[keep], edge_id[keep])),
+                           shape=(len(faces), len(uses)))
+    count, label = connected_components(incidence @ incidence.T, directed=False)
+    solids = []
+    for k in range(count):
+        used, compact = np.unique(faces[label == k], return_inverse=True)
+        solids.append((vertices[used], compact.reshape(-1, 3)))
+    return solids
+
+
+def is_convex_solid(vertices: np.ndarray, faces: np.ndarray) -> bool:
+    """Closed (every edge in exactly two faces) and no vertex in front of any face plane."""
+    if len(faces) < 4:
+        return False
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    if np.any(counts != 2):
+        return False
+    tri = vertices[faces]
+    normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    lengths = np.linalg.norm(normals, axis=1)
+    keep = lengths > 1e-18
+    normals = normals[keep] / lengths[keep, None]
+    # STL stores float32: allow its rounding at the coordinates' magnitude
+    size = max(float(np.ptp(vertices, axis=0).max()), float(np.abs(vertices).max()), 1e-3)
+    if len(normals) * len(vertices) > 20_000_000:  # big solid: compare with its hull's volume
+        return _hull_volume_matches(vertices, faces)
+    heights = np.einsum("fk,fvk->fv", normals, vertices[None, :, :] - tri[keep, 0][:, None, :])
+    # outward normals: everything behind every plane; inward: everything in front
+    return bool(heights.max() <= CONVEX_TOLERANCE * size or heights.min() >= -CONVEX_TOLERANCE * size)
+
+
+def _hull_volume_matches(vertices: np.ndarray, faces: np.ndarray) -> bool:
+    import trimesh
+
+    solid = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
+    hull = solid.convex_hull.volume
+    return hull > 0 and abs(hull - abs(solid.volume)) <= 1e-4 * hull
+
+
+def visual_mesh(shape, mesh_file: Path | None = None):
+    """(vertices, faces) of a shape for pictures (true round shapes, not the collision polygons)."""
+    import trimesh
+
+    if isinstance(shape, Box):
+        mesh = trimesh.creation.box(extents=shape.size)
+    elif isinstance(shape, Cylinder):
+        mesh = trimesh.creation.cylinder(radius=shape.radius, height=shape.length, sections=64)
+    elif isinstance(shape, Sphere):
+        mesh = trimesh.creation.icosphere(subdivisions=3, radius=shape.radius)
+    else:
+        mesh = load_mesh(str(mesh_file), shape.scale)
+    return np.asarray(mesh.vertices), np.asarray(mesh.faces)

@@ -1,0 +1,342 @@
+"""Collisions along a joint path without stepping over any: conservative advancement, pair by pair.
+
+Each checked pair is measured at some time t: its clearance d, exactly (PyBullet, within `reach`)
+or as a lower bound (the gap between bounding boxes). Until the bound on how far its bodies can
+move relative to each other (`olp.sim.bounds`, summed along the path, joints linear between
+samples) reaches the distance from d to the next level that matters, the pair cannot have crossed
+that level, so it is not measured again before then: from clear, the clearance margin; from too
+near, contact (in steps of at most `near_step`, which also finds the closest pass); in contact,
+only the end is wanted, coarsely. Pairs are measured when due, and at one state several that will
+soon be due. A new contact is bisected back to its first moment. Every pair advances by at least
+`min_motion` and the sweep by at least `min_step`, so it always ends; a contact shallower than
+`min_motion` can be missed.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_left, bisect_right
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from olp.sim.bounds import ArmBounds, rigid_steps, segment_frames
+from olp.sim.path import JointPath
+from olp.sim.world import MARGIN, Pair, World
+
+CLEAR, NEAR, CONTACT = 0, 1, 2
+EARLY = 0.5  # a pair may be measured this fraction of its period early
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    clearance: float = 0.002  # m: closer than this is a clearance warning
+    touch: float = 1e-4  # m: penetration up to this counts as touching, not as a collision
+    reach: float = 0.1  # m: the farthest a pair is measured exactly (beyond: by bounding boxes)
+    reach_concave: float = 0.1  # m: the same against triangle meshes (dearer with distance)
+    min_reach: float = 0.005  # m: the nearest a pair is measured to
+    min_motion: float = 5e-5  # m: the least a pair is advanced by
+    contact_step: float = 0.002  # m: a pair in contact is advanced by at least this
+    near_step: float = 0.0005  # m: a pair nearer than the clearance is advanced by at most this
+    min_step: float = 1e-4  # s: the least the sweep advances by
+    bisection: float = 1e-4  # s: first contacts are located to this
+    tcp_zone: float = 0.005  # m: a tool touching within this of its TCP is the process, not a crash
+    rest_depth: float = 0.001  # m: how deep a part may sit on what it is picked from or placed on
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A stretch of the path with the same parts gripped: `grip`/`release` happen at t0; `allowed`
+    pairs are not checked, `resting` pairs may touch (part on the surface it is picked from or
+    placed on) but not penetrate beyond `rest_depth`."""
+
+    t0: float
+    t1: float
+    grip: tuple[str, ...] = ()
+    release: tuple[str, ...] = ()
+    allowed: frozenset = frozenset()
+    resting: frozenset = frozenset()
+
+
+@dataclass
+class Episode:
+    """A stretch of time a pair spent in contact (kind 'collision') or too near ('clearance')."""
+
+    pair: Pair
+    kind: str
+    start: float
+    end: float
+    distance: float  # the worst seen: deepest penetration (negative) or smallest clearance
+    time: float  # when the worst was seen
+    point: np.ndarray = field(repr=False)  # world point on pair.a at the worst
+
+
+@dataclass
+class SweepResult:
+    episodes: list[Episode]
+    states: int  # joint positions evaluated
+    queries: int  # pair distance queries
+
+
+def sweep(world: World, path: JointPath, phases, options: SweepOptions = SweepOptions(),
+          progress=None) -> SweepResult:
+    """Run conservative advancement over `phases` (contiguous, in time order)."""
+    return _Sweeper(world, path, options, progress).run(phases)
+
+
+class _Sweeper:
+    def __init__(self, world: World, path: JointPath, options: SweepOptions, progress):
+        if len(path.t) < 2:  # a path that is one state: hold it
+            path = JointPath(np.repeat(path.t, 2), np.repeat(path.q, 2, axis=0), np.repeat(path.instruction, 2))
+        self.world, self.path, self.o, self.progress = world, path, options, progress
+        self.bounds = ArmBounds(world.robot)
+        self.link_points = self.bounds.link_points()
+        self.steps = np.abs(np.diff(path.q, axis=0))  # |dq| per sample interval
+        self.frames = segment_frames(world.robot.chain, path.q)
+        self.times = path.t.tolist()
+        self._cumulative: dict = {}
+        self._radii: dict = {}
+        self._carried: dict = {}  # pair -> its state at the end of the last phase
+        self.episodes: list[Episode] = []
+        self.states = self.queries = 0
+
+    def run(self, phases) -> SweepResult:
+        self.world.reset()  # parts where the cell puts them, none gripped
+        end = None
+        for phase in phases:
+            self._phase(phase)
+            end = phase.t1
+        for state in self._carried.values():
+            if state[3] is not None:
+                state[3].end = end
+                self.episodes.append(state[3])
+        return SweepResult(_merged(self.episodes), self.states, self.queries)
+
+    # -- one phase ---------------------------------------------------------------------------
+
+    def _phase(self, phase: Phase) -> None:
+        world, o = self.world, self.o
+        self._set(phase.t0)
+        for part in phase.release:
+            world.release(part)
+        for part in phase.grip:
+            world.grip(part)
+        pairs = world.pairs(phase.allowed)
+        resting = {frozenset(x) for x in phase.resting}
+        rest = [frozenset(p.bodies) in resting for p in pairs]
+        self.pairs = pairs
+        self.margin = [-o.rest_depth if r else o.clearance for r in rest]
+        self.contact = [-o.rest_depth if r else -o.touch for r in rest]
+        self.cumulative = [self._pair_cumulative(p) for p in pairs]
+        arm = world.placement.name
+        self.zoned = [p.a.kind == "tool" and not (p.b.kind == "robot" and p.b.body == arm) for p in pairs]
+        self.max_reach = [o.reach_concave if p.a.concave or p.b.concave else o.reach for p in pairs]
+        n = len(pairs)
+        self.due = np.full(n, phase.t0)
+        self.last = np.full(n, phase.t0)
+        self.status, self.reach = [CLEAR] * n, list(self.max_reach)
+        self.open: list[Episode | None] = [None] * n
+        fresh = []
+        keys = [(p, self.margin[k], self.contact[k], id(self.cumulative[k])) for k, p in enumerate(pairs)]
+        for k, key in enumerate(keys):  # a pair that goes on unchanged keeps its state
+            state = self._carried.pop(key, None)
+            if state is None:
+                fresh.append(k)
+            else:
+                self.due[k], self.last[k], self.status[k], self.open[k], self.reach[k] = state
+        for k in fresh:
+            self._update(k, phase.t0, True)
+        now = phase.t0
+        while n:
+            nxt = float(self.due.min())
+            if nxt >= phase.t1:
+                break
+            nxt = min(max(nxt, now + o.min_step), phase.t1)
+            self._set(nxt)
+            # measure now whatever is due, and what would fall due within its last half period,
+            # so that one state serves several pairs
+            soon = (1.0 - EARLY) * self.due + EARLY * self.last <= nxt
+            for k in np.flatnonzero(soon).tolist():
+                self._update(k, nxt, False)
+            now = nxt
+            if self.progress is not None:
+                self.progress(now)
+            if now >= phase.t1:
+                break
+        near = [k for k in range(n) if self.status[k] != CLEAR and self.last[k] < phase.t1]
+        if near:  # the phase may end at a pair's closest pass
+            self._set(phase.t1)
+            for k in near:
+                self._update(k, phase.t1, False)
+        for state in self._carried.values():  # pairs that ended with the last phase
+            if state[3] is not None:
+                state[3].end = phase.t0
+                self.episodes.append(state[3])
+        self._carried = {key: (self.due[k], self.last[k], self.status[k], self.open[k], self.reach[k])
+                         for k, key in enumerate(keys)}
+
+    def _set(self, time: float) -> None:
+        t, j = self.times, min(max(bisect_right(self.times, time), 1), len(self.times) - 1)
+        s = 0.0 if t[j] <= t[j - 1] else min(max((time - t[j - 1]) / (t[j] - t[j - 1]), 0.0), 1.0)
+        q0, q1 = self.path.q[j - 1], self.path.q[j]
+        self.world.set_joints(q0 + s * (q1 - q0))  # joint-linear between samples
+        self.states += 1
+        self._tcp = {}
+        self._index = j
+
+    # -- one pair ----------------------------------------------------------------------------
+
+    def _update(self, k: int, time: float, first: bool) -> None:
+        distance, point, zoned = self._measure(k)
+        contact, margin = self.contact[k], self.margin[k]
+        status = CONTACT if distance < contact else NEAR if distance < margin else CLEAR
+        old = self.status[k]
+        if status != old:
+            episode = self.open[k]
+            if episode is not None and not (old == NEAR and status == CONTACT):
+                episode.end = time
+                self.episodes.append(episode)
+                self.open[k] = None
+            if status == CONTACT:
+                start = time if first else self._first_contact(k, self.last[k], time)
+                self.open[k] = Episode(self.pairs[k], "collision", start, time, distance, time, point)
+            elif status == NEAR:
+                self.open[k] = Episode(self.pairs[k], "clearance", time, time, distance, time, point)
+            self.status[k] = status
+        episode = self.open[k]
+        if episode is not None and distance < episode.distance:
+            episode.distance, episode.time, episode.point = distance, time, point
+        self.last[k] = time
+        # how far the pair may move before the next level that matters could be crossed: the
+        # margin when clear, contact when near; in contact only its end is wanted, coarsely
+        if status == CLEAR:
+            budget = distance - margin
+        elif status == NEAR:  # small steps find the closest pass to within near_step
+            budget = min(distance - contact, self.o.near_step)
+        else:
+            budget = max(contact - distance, self.o.contact_step)
+        budget = max(budget, self.o.min_motion)
+        if zoned:
+            budget = min(budget, self.o.tcp_zone)
+        self.due[k] = self._due(self.cumulative[k], time, budget)
+
+    def _measure(self, k: int) -> tuple[float, object, bool]:
+        """(clearance, point on a, whether a contact near the TCP was left out). Beyond the pair's
+        reach the clearance is the reach (a lower bound), and the reach grows for next time."""
+        reach = self.reach[k]
+        gap = self.world.box_gap(self.pairs[k])
+        if gap >= reach:  # their boxes say enough
+            return gap, None, False
+        rows = self.world.rows(self.pairs[k], reach)
+        self.queries += 1
+        zoned = False
+        if rows and self.zoned[k]:
+            x, y, z = self._tcp_of(self.pairs[k].a.body)
+            zone, near = self.o.tcp_zone ** 2, self.margin[k] - 2 * MARGIN
+            kept = [r for r in rows if r[8] >= near
+                    or (r[5][0] - x) ** 2 + (r[5][1] - y) ** 2 + (r[5][2] - z) ** 2 > zone]
+            zoned = len(kept) < len(rows)
+            rows = kept
+        if not rows:
+            self.reach[k] = min(2.0 * reach, self.max_reach[k])
+            return reach, None, zoned
+        row = min(rows, key=_distance)
+        distance = row[8] + 2 * MARGIN
+        self.reach[k] = min(max(2.0 * distance + self.o.min_reach, self.o.min_reach), self.max_reach[k])
+        return distance, row[5], zoned
+
+    def _tcp_of(self, tool: str):
+        if tool not in self._tcp:
+            self._tcp[tool] = self.world.tcp_position(tool)
+        return self._tcp[tool]
+
+    def _first_contact(self, k: int, clear: float, hit: float) -> float:
+        """Bisect between a time without contact and one with it; the state is left at `hit`."""
+        low, high = clear, hit
+        while high - low > self.o.bisection:
+            middle = 0.5 * (low + high)
+            self._set(middle)
+            self.reach[k] = self.max_reach[k]
+            distance, _, _ = self._measure(k)
+            if distance < self.contact[k]:
+                high = middle
+            else:
+                low = middle
+        self._set(hit)
+        return high
+
+    # -- motion bounds -----------------------------------------------------------------------
+
+    def _pair_cumulative(self, pair: Pair) -> list[float]:
+        """Bound on the relative motion of the pair since the path start, at every sample."""
+        a, b = pair.a, pair.b
+        grip = self.world.gripped.get(a.body) if a.kind == "part" else None
+        key = (a.body, a.link, b.segment, grip)
+        if key not in self._cumulative:
+            r = self._coefficients(a, grip).copy()
+            r[: b.segment] = 0.0  # joints that move both bodies do not move them apart
+            steps = self.steps @ r
+            if b.segment == 0:  # against a fixed body the frame's own motion may bound it tighter
+                s = a.segment - 1
+                turned = self.steps[:, : a.segment].sum(axis=1)
+                rigid = rigid_steps(self.frames[0][:, s], self.frames[1][:, s], self._radius(a, grip))
+                steps = np.minimum(steps, rigid + turned ** 2 * r.max())
+            self._cumulative[key] = np.concatenate([[0.0], np.cumsum(steps)]).tolist()
+        return self._cumulative[key]
+
+    def _radius(self, member, grip) -> float:
+        return self.bounds.radius(self._base_points(member, grip), member.segment)
+
+    def _coefficients(self, member, grip) -> np.ndarray:
+        key = (member.body, member.link, grip)
+        if key not in self._radii:
+            self._radii[key] = self.bounds.coefficients(self._base_points(member, grip), member.segment)
+        return self._radii[key]
+
+    def _base_points(self, member, grip) -> np.ndarray:
+        """The member's collision vertices in the robot base frame at q = 0."""
+        if member.kind == "robot":
+            return self.link_points[member.link]
+        points = self._member_vertices(member.body)
+        if grip is not None:
+            points = grip.transform_points(points)
+        return self.bounds.flange_to_base(points)
+
+    def _member_vertices(self, body: str) -> np.ndarray:
+        from olp.sim.shapes import shape_pieces
+
+        cell = self.world.cell
+        item = cell.tool(body) if cell.has_tool(body) else cell.part(body)
+        mesh_file = cell.mesh_path(item.shape) if hasattr(item.shape, "file") else None
+        pieces, _ = shape_pieces(item.shape, mesh_file, moving=True)
+        return np.vstack([piece.vertices for piece in pieces])
+
+    def _due(self, cumulative: list[float], time: float, budget: float) -> float:
+        """The earliest time after `time` at which the pair may have moved `budget` (m)."""
+        t, j = self.times, self._index
+        t0, t1 = t[j - 1], t[j]
+        s = 0.0 if t1 <= t0 else min(max((time - t0) / (t1 - t0), 0.0), 1.0)
+        target = cumulative[j - 1] + s * (cumulative[j] - cumulative[j - 1]) + budget
+        i = bisect_left(cumulative, target, j - 1)
+        if i >= len(t):
+            return np.inf
+        w0, w1 = cumulative[i - 1], cumulative[i]
+        s = 0.0 if w1 <= w0 else (target - w0) / (w1 - w0)
+        return max(time, t[i - 1] + s * (t[i] - t[i - 1]))
+
+
+def _distance(row) -> float:
+    return row[8]
+
+
+def _merged(episodes: list[Episode]) -> list[Episode]:
+    """Join episodes of one pair that continue across a phase boundary; order by start."""
+    out: list[Episode] = []
+    for episode in sorted(episodes, key=lambda e: e.start):
+        before = next((e for e in reversed(out) if e.pair.key == episode.pair.key and e.kind == episode.kind), None)
+        if before is not None and before.end >= episode.start - 1e-9:
+            before.end = max(before.end, episode.end)
+            if episode.distance < before.distance:
+                before.distance, before.time, before.point = episode.distance, episode.time, episode.point
+            continue
+        out.append(episode)
+    return out

@@ -1,0 +1,5 @@
+"""ABB RAPID post-processor: export to a .mod module and import back."""
+
+from postprocessors.abb_rapid.post import AbbRapidPost
+
+__all__ = ["AbbRapidPost"]

@@ -1,0 +1,143 @@
+"""What RAPID cannot say, or says differently from the simulation: collected as Issues."""
+
+from __future__ import annotations
+
+import math
+from functools import singledispatch
+
+from olp.post.api import Issue
+from olp.program.instructions import Circ, Gripper, Lin, Ptp, SetOutput, Spline, WaitInput
+from olp.program.targets import CartesianTarget, JointTarget
+from olp.program.validate import label
+
+
+def check_program(program, cell, options, robot) -> list[Issue]:
+    issues: list[Issue] = []
+    ctx = _Context(program, cell, options, issues)
+    if robot.controller.language.upper() != "RAPID":
+        issues.append(Issue("warning", "vendor", f"the cell's robot {robot.controller.display_name} is "
+                            f"programmed in {robot.controller.language}, not RAPID; writing RAPID anyway"))
+    if robot.dof != 6:
+        issues.append(Issue("error", "not-expressible", f"{robot.name} has {robot.dof} axes; "
+                            "this post-processor writes 6-axis robtargets and jointtargets"))
+    for i, ins in enumerate(program.instructions):
+        _check(ins, i, ctx)
+    if program.moves() and any(isinstance(ins, Ptp) for _, ins in program.moves()):
+        full = float(options.settings["ptp_full_speed"])
+        ctx.add("info", "speed", f"MoveJ speeds are TCP speeds: a PTP at 100 % is written as {full:g} mm/s "
+                "(setting ptp_full_speed), slower ones in proportion")
+    signals = sorted({ins.signal for ins in program.instructions if isinstance(ins, (SetOutput, WaitInput))})
+    if signals:
+        ctx.add("info", "signals", "the controller's I/O configuration must define the signals "
+                f"{', '.join(signals)}")
+    grips = [i for i, ins in enumerate(program.instructions) if isinstance(ins, Gripper)]
+    if grips:
+        ctx.add("info", "simulation-only", f"{len(grips)} GRIPPER instruction(s) are written as comments: the "
+                "gripper's outputs must be switched by SetDO (or set the 'gripper' template)", grips[0])
+    return issues
+
+
+class _Context:
+    def __init__(self, program, cell, options, issues) -> None:
+        self.program, self.cell, self.options, self.issues = program, cell, options, issues
+        self.seen: set = set()
+
+    def add(self, severity, kind, message, index=None, once=None) -> None:
+        if once is not None:
+            if once in self.seen:
+                return
+            self.seen.add(once)
+        source = None if index is None else getattr(self.program.instructions[index], "source", None)
+        self.issues.append(Issue(severity, kind, message, index, source))
+
+    def where(self, i) -> str:
+        return label(self.program, i)
+
+
+@singledispatch
+def _check(ins, i, ctx: _Context) -> None:
+    pass
+
+
+@_check.register(Ptp)
+def _(ins, i, ctx) -> None:
+    if ins.zone_fraction is not None:
+        full = float(ctx.options.settings["ptp_zone_full"])
+        ctx.add("warning", "approximated", f"{ctx.where(i)}: RAPID zones are distances, not percentages; "
+                f"{ins.zone_fraction * 100:g} % is written as {ins.zone_fraction * full:g} mm "
+                "(setting ptp_zone_full)", i)
+
+
+def _check_path(ins, i, ctx: _Context) -> None:
+    targets = ctx.program.resolved_targets(ins)
+    if any(isinstance(t, JointTarget) for t in targets):
+        ctx.add("info", "converted", f"{ctx.where(i)}: a joint target on a path move is written as the "
+                "robtarget the robot reaches there", i)
+    frames = {t.frame for t in targets if isinstance(t, CartesianTarget)}
+    if len(frames) > 1:
+        ctx.add("info", "converted", f"{ctx.where(i)}: its points lie in different frames; all are written in "
+                "the work object of its last point", i)
+
+
+@_check.register(Lin)
+def _(ins, i, ctx) -> None:
+    _check_path(ins, i, ctx)
+    if ins.orientation != "slerp":
+        ctx.add("warning", "not-expressible", f"{ctx.where(i)}: MoveL always interpolates the orientation; "
+                f"orientation {ins.orientation!r} is not expressible", i)
+
+
+@_check.register(Circ)
+def _(ins, i, ctx) -> None:
+    _check_path(ins, i, ctx)
+    if ins.angle is not None:
+        ctx.add("error", "not-expressible", f"{ctx.where(i)}: MoveC has no circle angle (KUKA CA); the arc is "
+                f"written to its end point instead of sweeping {math.degrees(ins.angle):g} deg: end the arc at a "
+                "taught point", i)
+    if ins.orientation != "slerp":
+        ctx.add("info", "orientation", f"{ctx.where(i)}: MoveC orients the tool as the controller's CirPathMode "
+                f"says (default \\PathFrame); the simulation used {ins.orientation!r}", i, once="circ-ori")
+
+
+@_check.register(Spline)
+def _(ins, i, ctx) -> None:
+    _check_path(ins, i, ctx)
+    zone = float(ctx.options.settings["spline_zone"])
+    ctx.add("info", "approximated", f"{ctx.where(i)}: RAPID has no spline motion; it is written as MoveC arcs "
+            f"through its points with {zone:g} mm zones between them", i, once="spline")
+    if ins.orientation != "slerp":
+        ctx.add("warning", "not-expressible", f"{ctx.where(i)}: orientation {ins.orientation!r} is not "
+                "expressible with MoveC/MoveL", i)
+
+
+@_check.register(WaitInput)
+def _(ins, i, ctx) -> None:
+    if ins.timeout is not None:
+        ctx.add("info", "timeout", f"{ctx.where(i)}: WaitDI \\MaxTime stops the program with ERR_WAIT_MAXTIME "
+                "when the input does not come (add an error handler to react otherwise)", i, once="maxtime")
+
+
+def flag_warnings(program, solution) -> list[Issue]:
+    """Axes 1, 4, 6 on a multiple of 90 deg: cf1/cf4/cf6 give the quadrant, so there the controller's
+    own arithmetic may read the neighbouring quadrant."""
+    names = solution.robot.axis_names
+    hits: dict[str, list[str]] = {}
+    first = None
+    for t in solution.items:
+        if t.joints is None or t.flags is None:
+            continue
+        degrees = solution.robot.to_controller_deg(t.joints)
+        for a in (0, 3, 5):
+            if abs(degrees[a] - 90.0 * round(degrees[a] / 90.0)) < 1e-3:
+                point = t.point or f"{label(program, t.index)} target"
+                if point not in hits.setdefault(names[a], []):
+                    hits[names[a]].append(point)
+                first = t.index if first is None else first
+    if not hits:
+        return []
+    listing = "; ".join(f"{axis}: {', '.join(points[:6])}{' ...' if len(points) > 6 else ''}"
+                        for axis, points in hits.items())
+    return [Issue("info", "ambiguous-quadrant",
+                  f"points with axis 1, 4 or 6 on a multiple of 90 deg, where cf1/cf4/cf6 change ({listing}): "
+                  "the controller may read the neighbouring quadrant; with ConfJ/ConfL \\On it may refuse the "
+                  "point or turn the axis a quarter further. Move them slightly if the robot complains", first)]

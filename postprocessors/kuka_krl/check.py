@@ -1,0 +1,196 @@
+"""What KRL cannot say, or says differently from the simulation: collected as Issues."""
+
+from __future__ import annotations
+
+from functools import singledispatch
+
+from olp.cell.model import FLANGE, WORLD
+from olp.post.api import Issue
+from olp.program.instructions import (
+    MOVES, Circ, Comment, Gripper, Lin, Ptp, SetOutput, Spline, Wait, WaitInput,
+)
+from olp.program.targets import CartesianTarget, JointTarget
+from olp.program.validate import label
+
+STOPS_ADVANCE = (SetOutput, Wait, WaitInput)  # without CONTINUE these stop the advance run
+
+
+def check_program(program, cell, options, robot) -> list[Issue]:
+    issues: list[Issue] = []
+    ctx = _Context(program, cell, options, issues)
+    if robot.controller.language.upper() != "KRL":
+        issues.append(Issue("warning", "vendor", f"the cell's robot {robot.controller.display_name} is "
+                            f"programmed in {robot.controller.language}, not KRL; writing KRL anyway"))
+    if robot.dof != 6:
+        issues.append(Issue("error", "not-expressible", f"{robot.name} has {robot.dof} axes; "
+                            "this post-processor writes 6-axis E6POS/E6AXIS points"))
+    moves = program.moves()
+    if moves and not isinstance(moves[0][1], Ptp):
+        issues.append(Issue("warning", "bco", f"{label(program, moves[0][0])}: the first motion of a KRL "
+                            "program must be a PTP to a complete point (BCO run); insert a PTP first",
+                            moves[0][0]))
+    for i, ins in enumerate(program.instructions):
+        _check(ins, i, ctx)
+    _check_advance_stops(program, issues)
+    grips = [i for i, ins in enumerate(program.instructions) if isinstance(ins, Gripper)]
+    if grips:
+        issues.append(Issue("info", "simulation-only", f"{len(grips)} GRIPPER instruction(s) are written as "
+                            "comments: the gripper's outputs must be switched by OUT instructions (or set "
+                            "the 'gripper' template)", grips[0]))
+    return issues
+
+
+class _Context:
+    def __init__(self, program, cell, options, issues) -> None:
+        self.program, self.cell, self.options, self.issues = program, cell, options, issues
+        self.settings = options.settings
+        self.seen: set = set()
+
+    def add(self, severity, kind, message, index=None, once=None) -> None:
+        if once is not None:
+            if once in self.seen:
+                return
+            self.seen.add(once)
+        source = None if index is None else getattr(self.program.instructions[index], "source", None)
+        self.issues.append(Issue(severity, kind, message, index, source))
+
+    def where(self, i) -> str:
+        return label(self.program, i)
+
+
+@singledispatch
+def _check(ins, i, ctx: _Context) -> None:
+    pass
+
+
+@_check.register(Comment)
+def _(ins, i, ctx) -> None:
+    pass
+
+
+def _check_move(ins, i, ctx: _Context) -> None:
+    if ins.tool != FLANGE:
+        number = ctx.cell.tool(ins.tool).number
+        limit = int(ctx.settings["tool_data_max"])
+        if number is not None and not 1 <= number <= limit:
+            ctx.add("error", "numbering", f"{ctx.where(i)}: tool {ins.tool!r} has number {number}; "
+                    f"KRL has TOOL_DATA[1..{limit}]", i, once=("tool", ins.tool))
+    for target in ctx.program.resolved_targets(ins):
+        if isinstance(target, CartesianTarget) and target.frame != WORLD:
+            number = ctx.cell.frame(target.frame).number
+            limit = int(ctx.settings["base_data_max"])
+            if number is not None and not 1 <= number <= limit:
+                ctx.add("error", "numbering", f"{ctx.where(i)}: frame {target.frame!r} has number {number}; "
+                        f"KRL has BASE_DATA[1..{limit}] (0 is the world)", i, once=("base", target.frame))
+
+
+@_check.register(Ptp)
+def _(ins, i, ctx) -> None:
+    _check_move(ins, i, ctx)
+
+
+def _check_path(ins, i, ctx: _Context) -> None:
+    _check_move(ins, i, ctx)
+    top = float(ctx.settings["cp_speed_max"])
+    if ins.speed > top:
+        ctx.add("warning", "speed", f"{ctx.where(i)}: {ins.speed:g} m/s is above the {top:g} m/s a KR C4 "
+                "allows for CP moves; the controller will limit it", i)
+    if ins.orientation == "joint":
+        ctx.add("warning", "uncertain-syntax", f"{ctx.where(i)}: orientation 'joint' is written as $ORI_TYPE = "
+                f"{ctx.settings['joint_orientation']}, which not every KSS accepts for LIN/CIRC", i,
+                once="joint-ori")
+    targets = ctx.program.resolved_targets(ins)
+    if any(isinstance(t, JointTarget) for t in targets):
+        ctx.add("info", "converted", f"{ctx.where(i)}: a joint target on a path move is written as the "
+                "E6POS the robot reaches there", i)
+    frames = {t.frame for t in targets if isinstance(t, CartesianTarget)}
+    if len(frames) > 1:
+        ctx.add("info", "converted", f"{ctx.where(i)}: its points lie in different frames; all are written in "
+                "the frame of its last point (a KRL motion has one base)", i)
+
+
+@_check.register(Lin)
+def _(ins, i, ctx) -> None:
+    _check_path(ins, i, ctx)
+
+
+@_check.register(Circ)
+def _(ins, i, ctx) -> None:
+    _check_path(ins, i, ctx)
+
+
+@_check.register(Spline)
+def _(ins, i, ctx) -> None:
+    _check_path(ins, i, ctx)
+    if ctx.settings["spline"] == "block":
+        ctx.add("info", "uncertain-syntax", f"{ctx.where(i)}: splines are written as SPLINE ... ENDSPLINE blocks "
+                "of SPL points; set spline = \"slin\" for SLIN ... C_SPL sequences", i, once="spline")
+    if ctx.options.style == "inline":
+        ctx.add("info", "plain", f"{ctx.where(i)}: splines are written as plain KRL (no inline form)", i,
+                once="spline-plain")
+
+
+@_check.register(SetOutput)
+def _(ins, i, ctx) -> None:
+    if ctx.cell.signal(ins.signal).number < 1:
+        ctx.add("error", "numbering", f"{ctx.where(i)}: output {ins.signal!r} has number 0; KRL counts $OUT "
+                "from 1", i, once=("signal", ins.signal))
+
+
+@_check.register(WaitInput)
+def _(ins, i, ctx) -> None:
+    if ctx.cell.signal(ins.signal).number < 1:
+        ctx.add("error", "numbering", f"{ctx.where(i)}: input {ins.signal!r} has number 0; KRL counts $IN "
+                "from 1", i, once=("signal", ins.signal))
+    if ins.timeout is not None:
+        ctx.add("info", "timeout", f"{ctx.where(i)}: WAIT FOR has no timeout in KRL; it is written with "
+                f"$TIMER[{ctx.settings['timer']}] and a HALT when the input does not come", i, once="timer")
+
+
+@_check.register(Wait)
+@_check.register(Gripper)
+def _(ins, i, ctx) -> None:
+    pass
+
+
+def _check_advance_stops(program, issues: list[Issue]) -> None:
+    last = None  # the last move and whether it approximates
+    for i, ins in enumerate(program.instructions):
+        if isinstance(ins, MOVES):
+            last = (i, ins)
+        elif isinstance(ins, STOPS_ADVANCE) and last is not None:
+            j, move = last
+            if move.zone is not None or getattr(move, "zone_fraction", None) is not None:
+                issues.append(Issue(
+                    "warning", "advance-stop",
+                    f"{label(program, j)} ends in a zone, but {label(program, i)} stops the advance run: the "
+                    "robot stops exactly at its point (use TRIGGER to switch on the path)", j,
+                    getattr(move, "source", None)))
+            last = None
+        elif not isinstance(ins, (Comment, Gripper)):
+            last = None
+
+
+def flag_warnings(program, solution) -> list[Issue]:
+    """Axes on 0 deg: T gives each axis's sign, so where an axis is 0 within rounding the
+    controller's own arithmetic may read the other sign and look for the point a turn away."""
+    names = solution.robot.axis_names
+    hits: dict[str, list[str]] = {}
+    first = None
+    for t in solution.items:
+        if t.joints is None or t.flags is None:
+            continue
+        for a, v in enumerate(solution.robot.to_controller_deg(t.joints)):
+            if abs(v) < 1e-3:
+                point = t.point or f"{label(program, t.index)} target"
+                if point not in hits.setdefault(names[a], []):
+                    hits[names[a]].append(point)
+                first = t.index if first is None else first
+    if not hits:
+        return []
+    listing = "; ".join(f"{axis}: {', '.join(points[:6])}{' ...' if len(points) > 6 else ''}"
+                        for axis, points in hits.items())
+    return [Issue("info", "ambiguous-turn",
+                  f"points with an axis at 0 deg, where the turn bit T flips ({listing}): the controller may "
+                  "read the other sign and refuse the point; move them slightly or use axis-specific points",
+                  first)]

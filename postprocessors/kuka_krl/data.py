@@ -1,0 +1,109 @@
+"""KRL aggregates: writing the .dat declarations the pendant writes, and reading any aggregate.
+
+    DECL E6POS XP1={X 500.0,Y 0.0,Z 800.0,A 0.0,B 90.0,C 0.0,S 2,T 35,E1 0.0,...}
+    DECL FDAT FP1={TOOL_NO 1,BASE_NO 1,IPO_FRAME #BASE,POINT2[] " ",TQ_STATE FALSE}
+"""
+
+from __future__ import annotations
+
+import re
+
+from olp.geometry import Pose
+from olp.post.numbers import fixed, significant
+from postprocessors.kuka_krl.language import EXTERNAL_AXES
+
+JOINT_DECIMALS = 4
+
+
+def e6pos(text: tuple[str, ...], s: int | None, t: int | None) -> str:
+    x, y, z, a, b, c = text
+    status = "" if s is None else f",S {s},T {t}"
+    return f"{{X {x},Y {y},Z {z},A {a},B {b},C {c}{status}{EXTERNAL_AXES}}}"
+
+
+def e6axis(degrees) -> str:
+    axes = ",".join(f"A{i} {fixed(v, JOINT_DECIMALS, 1)}" for i, v in enumerate(degrees, 1))
+    return f"{{{axes}{EXTERNAL_AXES}}}"
+
+
+def frame(pose: Pose) -> str:
+    """A FRAME literal {X,Y,Z,A,B,C} (tool and base frames written inline)."""
+    values = pose.to_kuka_abc()
+    parts = [f"{n} {fixed(v, 3 if i < 3 else 4, 1)}" for i, (n, v) in enumerate(zip("XYZABC", values))]
+    return "{" + ",".join(parts) + "}"
+
+
+def fdat(tool: int, base: int) -> str:
+    return f'{{TOOL_NO {tool},BASE_NO {base},IPO_FRAME #BASE,POINT2[] " ",TQ_STATE FALSE}}'
+
+
+def pdat(vel: float, acc: float, apo_dist: float, apo_mode: str) -> str:
+    return (f"{{VEL {significant(vel)},ACC {significant(acc)},APO_DIST {significant(apo_dist)},"
+            f"APO_MODE {apo_mode},GEAR_JERK 50.0000,EXAX_IGN 0}}")
+
+
+def ldat(vel: float, acc: float, apo_dist: float, ori: str, circ: str) -> str:
+    return (f"{{VEL {significant(vel)},ACC {significant(acc)},APO_DIST {significant(apo_dist)},"
+            f"APO_FAC 50.0000,AXIS_VEL 100.000,AXIS_ACC 100.000,ORI_TYP {ori},CIRC_TYP {circ},"
+            "JERK_FAC 50.0000,GEAR_JERK 50.0000,EXAX_IGN 0}")
+
+
+# -- reading ----------------------------------------------------------------------------------
+
+_TOKEN = re.compile(r'\s*(?:(?P<str>"[^"]*")|(?P<punct>[{},])|(?P<word>[^\s{},"]+))')
+
+
+class AggregateError(ValueError):
+    pass
+
+
+def parse_aggregate(text: str) -> dict:
+    """'{X 1.0,Y 2,S 'B110',CM {X 0}}' -> {'X': 1.0, 'Y': 2.0, 'S': 6, 'CM': {'X': 0.0}}.
+
+    Keys are upper case; numbers become floats (binary 'B101' and hex 'H1F' literals ints),
+    TRUE/FALSE bools, #ENUM and strings stay text.
+    """
+    tokens = [m for m in _TOKEN.finditer(text) if m.group().strip()]
+    value, end = _aggregate(tokens, 0, text)
+    if end != len(tokens):
+        raise AggregateError(f"unexpected {tokens[end].group().strip()!r} after the aggregate")
+    return value
+
+
+def _aggregate(tokens, i: int, text: str):
+    if i >= len(tokens) or tokens[i].group("punct") != "{":
+        raise AggregateError(f"an aggregate starts with '{{': {text.strip()[:40]!r}")
+    i += 1
+    out: dict = {}
+    while i < len(tokens) and tokens[i].group("punct") != "}":
+        key = tokens[i].group("word")
+        if key is None:
+            raise AggregateError(f"expected a component name, found {tokens[i].group().strip()!r}")
+        i += 1
+        if i < len(tokens) and tokens[i].group("punct") == "{":
+            value, i = _aggregate(tokens, i, text)
+        else:
+            parts = []
+            while i < len(tokens) and tokens[i].group("punct") is None:
+                parts.append(tokens[i].group().strip())
+                i += 1
+            value = scalar(" ".join(parts))
+        out[key.upper().rstrip("[]")] = value
+        if i < len(tokens) and tokens[i].group("punct") == ",":
+            i += 1
+    if i >= len(tokens):
+        raise AggregateError("the aggregate is not closed with '}'")
+    return out, i + 1
+
+
+def scalar(text: str):
+    t = text.strip()
+    upper = t.upper()
+    if upper in ("TRUE", "FALSE"):
+        return upper == "TRUE"
+    if len(t) >= 3 and t[0] == "'" and t[-1] == "'" and upper[1] in "BH":
+        return int(t[2:-1], 2 if upper[1] == "B" else 16)
+    try:
+        return float(t)
+    except ValueError:
+        return t

@@ -1,0 +1,70 @@
+MODULE weld_seams
+    ! Weld the T-joint fillets and the pipe stub.
+    PERS tooldata torch:=[TRUE,[[50.26,0,413.55],[0.981627183,0,0.190808995,0]],[1.9,[12,0,190],[1,0,0,0],0,0,0]];
+    TASK PERS wobjdata workpiece:=[FALSE,TRUE,"",[[600,0,450],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];
+    CONST speeddata v8:=[8,500,5000,1000];
+    CONST zonedata z2:=[FALSE,2,3,3,0.3,3,0.3];
+    CONST jointtarget home:=[[0,-90,90,0,30,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget L_approach:=[[-150.42,23.22,51.78],[0.168197677,-0.58674072,-0.709869867,-0.351467836],[0,-1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget L_start:=[[-140,65,10],[0.168197677,-0.58674072,-0.709869867,-0.351467836],[0,-1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget L_end:=[[140,65,10],[0.168197677,-0.58674072,-0.709869867,-0.351467836],[0,-1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget L_retract:=[[129.58,23.22,51.78],[0.168197677,-0.58674072,-0.709869867,-0.351467836],[0,-1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget R_approach:=[[150.42,116.78,51.78],[0.22028206,0.321393333,-0.863069212,0.321393333],[-1,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget R_start:=[[140,75,10],[0.22028206,0.321393333,-0.863069212,0.321393333],[-1,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget R_end:=[[-140,75,10],[0.22028206,0.321393333,-0.863069212,0.321393333],[-1,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget R_retract:=[[-129.58,116.78,51.78],[0.22028206,0.321393333,-0.863069212,0.321393333],[-1,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_approach:=[[-127.05,-21.29,52.43],[0.099045761,0.892399101,-0.239117618,0.369643811],[-1,0,1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_start:=[[-90.31,-42.5,10],[0.099045761,0.892399101,-0.239117618,0.369643811],[-1,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_aux1:=[[-93.81,-69.06,10],[0.049950211,-0.915975615,-0.120590477,-0.379409523],[0,1,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_mid:=[[-77.5,-90.31,10],[0.191341716,-0.800103145,-0.461939766,-0.331413574],[0,1,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_aux2:=[[-50.94,-93.81,10],[0.303603179,-0.562422224,-0.732962913,-0.232962913],[0,1,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_end:=[[-29.69,-77.5,10],[0.369643811,-0.239117618,-0.892399101,-0.099045761],[0,1,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget C_retract:=[[7.05,-98.71,52.43],[0.369643811,-0.239117618,-0.892399101,-0.099045761],[0,1,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+
+    PROC main()
+        ConfJ \On;
+        ConfL \On;
+        ! Arc welding: two fillet seams along the web plate, then half of the pipe seam
+        SetDO torch_on, 0;
+        SetDO gas_on, 0;
+        MoveAbsJ home, v5000, fine, torch;
+        ! fillet seam left of the web
+        MoveJ L_approach, v3000, z20, torch \WObj:=workpiece;
+        MoveL L_start, v150, fine, torch \WObj:=workpiece;
+        SetDO gas_on, 1;
+        WaitTime 0.3;
+        SetDO torch_on, 1;
+        WaitDI arc_ok, 1 \MaxTime:=2;
+        MoveL L_end, v8, fine, torch \WObj:=workpiece;
+        SetDO torch_on, 0;
+        WaitTime 0.5;
+        SetDO gas_on, 0;
+        MoveL L_retract, v150, z10, torch \WObj:=workpiece;
+        ! fillet seam right of the web
+        MoveJ R_approach, v3000, z20, torch \WObj:=workpiece;
+        MoveL R_start, v150, fine, torch \WObj:=workpiece;
+        SetDO gas_on, 1;
+        WaitTime 0.3;
+        SetDO torch_on, 1;
+        WaitDI arc_ok, 1 \MaxTime:=2;
+        MoveL R_end, v8, fine, torch \WObj:=workpiece;
+        SetDO torch_on, 0;
+        WaitTime 0.5;
+        SetDO gas_on, 0;
+        MoveL R_retract, v150, z10, torch \WObj:=workpiece;
+        ! pipe stub, the half away from the web: two arcs of 90 deg
+        MoveJ C_approach, v3000, z20, torch \WObj:=workpiece;
+        MoveL C_start, v150, fine, torch \WObj:=workpiece;
+        SetDO gas_on, 1;
+        WaitTime 0.3;
+        SetDO torch_on, 1;
+        WaitDI arc_ok, 1 \MaxTime:=2;
+        MoveC C_aux1, C_mid, v8, z2, torch \WObj:=workpiece;
+        MoveC C_aux2, C_end, v8, fine, torch \WObj:=workpiece;
+        SetDO torch_on, 0;
+        WaitTime 0.5;
+        SetDO gas_on, 0;
+        MoveL C_retract, v150, z10, torch \WObj:=workpiece;
+        MoveAbsJ home, v5000, fine, torch;
+    ENDPROC
+ENDMODULE
