@@ -14,6 +14,7 @@ no missed contact.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import time
 from pathlib import Path
@@ -77,7 +78,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    print(f"{'program':<32} {'duration':>9} {'samples':>8} | {'full check':>10} {'samples/s':>10} "
+    print(f"{'program':<36} {'duration':>9} {'samples':>8} | {'full check':>10} {'samples/s':>10} "
           f"{'x real time':>11} | {'4 ms check':>10} {'x real time':>11} | {'ratio':>6}  contacts")
     worst = float("inf")
     for cell_name, program_name in DEMOS.items():
@@ -86,9 +87,14 @@ def main() -> None:
         label = f"{cell_name}/{program_name}"
         try:
             path, _ = plan_path(program, cell)
-        except OlpError as err:
-            print(f"{label:<32} not plannable: {err.message}")
-            continue
+        except OlpError as err:  # bench the part before the instruction planning stops at
+            index = getattr(err, "instruction", None)
+            print(f"{label:<36} not plannable: {err.message}")
+            if not index:
+                continue
+            program = dataclasses.replace(program, instructions=program.instructions[:index])
+            label = f"{label}[:{index}]"
+            path, _ = plan_path(program, cell)
         check_path(cell, program, path)  # warm the caches (meshes, imports)
         seconds, report = best(lambda: check_path(cell, program, path), args.repeat)
         baseline, reference = best(lambda: fixed_step_contacts(cell, program, path, 0.002), 1)
@@ -101,10 +107,10 @@ def main() -> None:
             verdict += f", {len(found - reference)} pair(s) only the sweep saw"
         duration = path.duration
         worst = min(worst, duration / seconds)
-        print(f"{label:<32} {duration:8.2f}s {len(path.t):8d} | {seconds * 1e3:8.1f}ms "
+        print(f"{label:<36} {duration:8.2f}s {len(path.t):8d} | {seconds * 1e3:8.1f}ms "
               f"{len(path.t) / seconds:10.0f} {duration / seconds:10.0f}x | {baseline * 1e3:8.0f}ms "
               f"{duration / baseline:10.1f}x | {baseline / seconds:5.0f}x  {verdict}")
-        print(f"{'':<32} sweep: {report.stats['states']} states, {report.stats['queries']} distance "
+        print(f"{'':<36} sweep: {report.stats['states']} states, {report.stats['queries']} distance "
               f"queries; {len(found)} colliding pairs")
     if worst < float("inf"):
         print(f"slowest full check: {worst:.0f}x faster than real time (goal: 200x)")

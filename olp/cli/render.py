@@ -15,7 +15,7 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     from olp.errors import OlpError
-    from olp.sim.checks import check_path, plan_path
+    from olp.sim.checks import check_path, plan_head, plan_path
     from olp.sim.render import render_cell
     from olp.testing import load_cell_and_program
 
@@ -26,8 +26,11 @@ def run(args) -> int:
         title = f"{cell.name}: {program.name}"
         try:
             path, _ = plan_path(program, cell)
-        except OlpError as err:  # still draw the cell; say why the path is missing
-            title += f" (not planned: {err.message})"
+        except OlpError as err:  # draw what plans, and say where planning stopped
+            planned = plan_head(program, cell, getattr(err, "instruction", None))
+            if planned is not None:
+                program, path, _ = planned
+            title += f" (planned up to {err.message.split(':')[0]} only)"
         if path is not None:
             report = check_path(cell, program, path)
             issues = report.issues

@@ -3,8 +3,10 @@
     report = check_program(cell, program)            # plans with olp.motion
     report = check_path(cell, program, path)          # an already planned JointPath
 
-Problems are collected, never raised: a program that cannot be planned gives a 'planning' issue
-(and the target reachability is still checked); bad arguments raise at once.
+The cycle starts at the first PTP's target (`start_joints`): how the robot gets there is not
+part of the program. Problems are collected, never raised: a program that cannot be planned gives
+a 'planning' issue, and the instructions before the failing one are still checked, as is every
+target's reach. Bad arguments raise at once.
 """
 
 from __future__ import annotations
@@ -68,17 +70,10 @@ def check_program(cell, program, options: CheckOptions | None = None, *, progres
 def _check_before(cell, program, index, options, progress) -> CheckReport:
     """Everything before the instruction planning failed at (if that part plans), plus the reach
     of every target."""
-    from dataclasses import replace as changed
-
-    from olp.errors import OlpError
-
     report = None
-    if index:
-        head = changed(program, instructions=program.instructions[:index])
-        try:
-            path, warnings = plan_path(head, cell)
-        except OlpError:
-            path = None
+    planned = plan_head(program, cell, index)
+    if planned is not None:
+        head, path, warnings = planned
         if path is not None:
             report = check_path(cell, head, path, options, progress=progress, planning_warnings=warnings)
             report.issues = [i for i in report.issues if i.kind != "reach"]
@@ -89,6 +84,22 @@ def _check_before(cell, program, index, options, progress) -> CheckReport:
     report.program = program.name
     report.issues += _reach(cell, program, None)
     return report
+
+
+def plan_head(program, cell, index: int | None):
+    """(the program up to instruction `index`, its path, warnings) if that part plans, else None."""
+    from dataclasses import replace as changed
+
+    from olp.errors import OlpError
+
+    if not index:
+        return None
+    head = changed(program, instructions=program.instructions[:index])
+    try:
+        path, warnings = plan_path(head, cell)
+    except OlpError:
+        return None
+    return head, path, warnings
 
 
 def check_path(cell, program, path: JointPath, options: CheckOptions | None = None, *, progress=None,

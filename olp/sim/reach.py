@@ -29,17 +29,20 @@ def tool0_target(cell, placement, target: CartesianTarget, tool: str, _frames=No
 
 def reach_issues(program, cell, placement, robot, where) -> list[Issue]:
     """One issue per instruction target the robot cannot take as programmed."""
-    issues, frames = [], {}
+    issues, frames, seen = [], {}, {}
     for index, ins in enumerate(program.instructions):
         if not isinstance(ins, MOVES):
             continue
         for k, ref in enumerate(targets_of(ins)):
             target = program.resolve(ref)
             name = f"point {ref.name!r}" if isinstance(ref, PointRef) else f"target {k + 1}"
-            if isinstance(target, JointTarget):
-                issue = _joint_target(robot, target, name)
-            else:
-                issue = _cartesian_target(cell, placement, robot, target, ins.tool, name, frames)
+            key = (name, id(target), getattr(ins, "tool", None))  # a point used twice is solved once
+            if key not in seen:
+                if isinstance(target, JointTarget):
+                    seen[key] = _joint_target(robot, target, name)
+                else:
+                    seen[key] = _cartesian_target(cell, placement, robot, target, ins.tool, name, frames)
+            issue = None if seen[key] is None else (seen[key][0], dict(seen[key][1]))
             if issue is not None:
                 message, details = issue
                 details["target"] = ref.name if isinstance(ref, PointRef) else k

@@ -86,7 +86,8 @@ class World:
 
         self.cell = cell
         self.p = import_pybullet()
-        self.client = self.p.connect(self.p.DIRECT)
+        with native_output_silenced():  # PyBullet's banner must not reach a report on stdout
+            self.client = self.p.connect(self.p.DIRECT)
         self.visuals = visuals
         self.notes: list[str] = []
         self.members: list[Member] = []
@@ -218,7 +219,8 @@ class World:
                 self._folder = tempfile.mkdtemp(prefix="olp-sim-")
             path = os.path.join(self._folder, f"{name}.obj")
             write_hulls_obj(path, [piece.vertices for piece in convex])
-            shapes.append(p.createCollisionShape(p.GEOM_MESH, fileName=path, physicsClientId=c))
+            with native_output_silenced():  # the OBJ reader may print
+                shapes.append(p.createCollisionShape(p.GEOM_MESH, fileName=path, physicsClientId=c))
         shapes += [collision_shape(p, c, piece) for piece in pieces if not piece.convex]
         return shapes
 

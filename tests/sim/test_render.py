@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from olp.sim.checks import check_path
+from olp.sim.checks import check_path, plan_head
 from olp.sim.render import render_cell
 from tests.sim.conftest import DEMOS, demo, planned
 
@@ -18,11 +18,12 @@ def test_render_each_demo_cell(name, artifacts):
 
     try:
         cell, program, path = planned(name)
-        issues = check_path(cell, program, path).issues
         title = f"{name}: {program.name}"
-    except OlpError:  # not plannable (yet): the cell alone
-        (cell, program), path, issues, title = demo(name), None, (), f"{name} (program not planned)"
-        program = None
+    except OlpError as err:  # not plannable to the end (yet): what plans
+        cell, program = demo(name)
+        program, path, _ = plan_head(program, cell, err.instruction)
+        title = f"{name}: {program.name}, instructions 1-{err.instruction} (the next does not plan)"
+    issues = check_path(cell, program, path).issues
     picture = render_cell(cell, program, path, size=SIZE, issues=issues, title=title)
     picture.save(artifacts / f"render_{name}.png")
     pixels = np.asarray(picture)
