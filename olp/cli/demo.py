@@ -1,40 +1,85 @@
-"""The headless demo: the robot library with forward and inverse kinematics at each robot's home."""
+"""The headless demo: the robot library, then every bundled cell's programs checked (reach,
+limits, singularities, collisions, cycle time) and rendered to pictures."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--quiet", action="store_true", help="print only the summary line")
+    parser.add_argument("--out", metavar="DIR", default="out/demo",
+                        help="where to write the pictures (default: out/demo)")
+    parser.add_argument("--quiet", action="store_true", help="print only the summary lines")
 
 
 def run(args) -> int:
-    import time
+    from olp.cell.library import demo_cells
 
+    robots_ok = _robots(args.quiet)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    for name, folder in demo_cells().items():
+        for program_file in sorted((folder / "programs").glob("*.xml")):
+            results.append(_cell_program(folder, program_file, out, args.quiet))
+    print()
+    print(f"demo: {robots_ok}; {len(results)} programs checked, pictures in {out}/")
+    for line in results:
+        print(f"  {line}")
+    return 0
+
+
+def _robots(quiet: bool) -> str:
     import numpy as np
 
     from olp.robot.library import load_robot, robot_names
 
     names = robot_names()
     worst = 0.0
+    if not quiet:
+        print("robots (flange at home; every IK solution of that pose, checked by FK)")
     for name in names:
         robot = load_robot(name)
-        q = robot.home
-        pose = robot.fk(q)
-        start = time.perf_counter()
-        result = robot.ik(pose, near=q)
-        elapsed = time.perf_counter() - start
-        found = bool(result) and float(np.max(np.abs(result.best - q))) < 1e-9
+        pose = robot.fk(robot.home)
+        result = robot.ik(pose, near=robot.home)
+        found = bool(result) and float(np.max(np.abs(result.best - robot.home))) < 1e-9
         errors = [max(pose.distance(robot.fk(s))) for s in result.solutions]
         worst = max([worst] + errors)
-        if not args.quiet:
-            flags = robot.config_flags(q)
-            x, y, z, a, b, c = (v + 0.0 for v in np.round(pose.to_kuka_abc(), 6))  # no "-0.0"
-            print(f"{robot.controller.display_name}")
-            print(f"  home {', '.join(f'{n} {v:g}' for n, v in zip(robot.axis_names, np.round(robot.to_controller_deg(q), 6)))} deg")
-            print(f"  flange X {x:.1f} Y {y:.1f} Z {z:.1f} mm, A {a:.1f} B {b:.1f} C {c:.1f} deg;"
-                  f" KUKA {flags.kuka}; ABB cf {flags.abb}")
-            count = f"{len(result)} solution{'s' if len(result) != 1 else ''}"
-            print(f"  IK ({robot.solver}): {count} in {elapsed * 1e3:.2f} ms, home found: "
-                  f"{'yes' if found else 'NO'}, worst FK error {max(errors, default=0):.1e}")
-    print(f"demo: {len(names)} robots, worst IK round-trip error {worst:.1e} (m or rad)")
-    return 0
+        if not quiet:
+            x, y, z, a, b, c = (v + 0.0 for v in np.round(pose.to_kuka_abc(), 3))
+            flags = robot.config_flags(robot.home)
+            count = f"{len(result)} IK solution{'s' if len(result) != 1 else ''}"
+            print(f"  {robot.controller.display_name:<34} X {x:7.1f} Y {y:6.1f} Z {z:7.1f} mm  "
+                  f"A {a:6.1f} B {b:5.1f} C {c:6.1f} deg  {flags.kuka}  cf {flags.abb}  "
+                  f"{count} ({robot.solver}){'' if found else '  HOME NOT FOUND'}")
+    return f"{len(names)} robots, worst IK round-trip error {worst:.1e}"
+
+
+def _cell_program(folder: Path, program_file: Path, out: Path, quiet: bool) -> str:
+    from olp.cli.check import ProgressBar
+    from olp.errors import OlpError
+    from olp.sim.checks import check_program, plan_path
+    from olp.sim.render import render_cell
+    from olp.testing import load_cell_and_program
+
+    import os
+
+    label = f"{folder.name}/{program_file.stem}"
+    try:  # relative paths keep the report's file:line short when run from the checkout
+        folder, program_file = (Path(os.path.relpath(p)) if p.is_relative_to(Path.cwd()) else p
+                                for p in (folder, program_file))
+        cell, program = load_cell_and_program(folder, program_file)
+        with ProgressBar(f"checking {label}", enabled=not quiet) as bar:
+            report = check_program(cell, program, progress=bar.update)
+    except OlpError as err:
+        return f"{label}: cannot load: {err}"
+    if not quiet:
+        print()
+        print(report.to_text())
+    picture = out / f"{folder.name}-{program_file.stem}.png"
+    try:
+        path, _ = plan_path(program, cell)
+    except OlpError:
+        path = None
+    render_cell(cell, program, path, issues=report.issues, title=report.summary()).save(picture)
+    return f"{report.summary()} -> {picture}"
