@@ -93,18 +93,21 @@ def main(argv=None) -> int:
         view_size = (view.width(), view.height())
         timeline = playback.timeline
         if timeline is None:
-            rows.append((cell, window.doc.program.name, None, None, "not planned: " + str(window.simulation.result.error)))
+            rows.append((cell, window.doc.program.name, None, None, None,
+                         "not planned: " + str(window.simulation.result.error)))
             close(app, window)
             continue
         playback.seek(timeline.start)
         frames = view.frames
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         playback.play()
         run_loop(app, args.seconds)
-        elapsed = time.perf_counter() - started
+        elapsed, cpu = time.perf_counter() - started, time.process_time() - cpu
         played = playback.time - timeline.start
         playback.pause()
-        fps = (view.frames - frames) / elapsed
+        drawn = max(view.frames - frames, 1)
+        fps = drawn / elapsed
+        cpu_ms = 1000 * cpu / drawn  # this process: Python, Qt and Mesa's rasteriser threads
         t = [timeline.start]
 
         def step():
@@ -113,20 +116,23 @@ def main(argv=None) -> int:
 
         peak = back_to_back(app, view, 2.0, step)
         note = "partial plan (planning error)" if window.simulation.result.partial else ""
-        rows.append((cell, window.doc.program.name, fps, peak, note or f"played {played:.1f} s"))
+        rows.append((cell, window.doc.program.name, fps, peak, cpu_ms, note or f"played {played:.1f} s"))
         window.doc.replace_program(window.doc.program, dirty=False)  # nothing to save on close
         close(app, window)
     base = baseline(app, view_size or (900, 560), 2.0)
     print(f"3D view {view_size[0]} x {view_size[1]} px in a 1600 x 1000 window; goal {GOAL:.0f} frames/s")
-    print(f"{'cell':<20} {'program':<16} {'playing fps':>11} {'scrubbing fps':>13} {'playing/baseline':>16}  note")
+    print(f"{'cell':<20} {'program':<16} {'playing fps':>11} {'CPU ms/frame':>12} {'scrubbing fps':>13} "
+          f"{'playing/baseline':>16}  note")
     worst = None
-    for cell, program, fps, peak, note in rows:
+    for cell, program, fps, peak, cpu_ms, note in rows:
         if fps is None:
-            print(f"{cell:<20} {program:<16} {'-':>11} {'-':>13} {'-':>16}  {note}")
+            print(f"{cell:<20} {program:<16} {'-':>11} {'-':>12} {'-':>13} {'-':>16}  {note}")
             continue
         worst = fps if worst is None else min(worst, fps)
-        print(f"{cell:<20} {program:<16} {fps:11.1f} {peak:13.1f} {fps / base:16.2f}  {note}")
+        print(f"{cell:<20} {program:<16} {fps:11.1f} {cpu_ms:12.1f} {peak:13.1f} {fps / base:16.2f}  {note}")
     print(f"baseline: an empty 3D view of the same size draws {base:.1f} frames/s")
+    if hasattr(os, "getloadavg"):
+        print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs (other processes slow the figures down)")
     if worst is not None:
         verdict = "meets" if worst >= GOAL else "MISSES"
         print(f"slowest program plays at {worst:.1f} frames/s: {verdict} the goal of {GOAL:.0f} frames/s")

@@ -8,6 +8,7 @@ from PySide6.QtCore import Qt
 SP = QtWidgets.QStyle.StandardPixmap
 # key: (text, shortcut(s), standard icon or None, tooltip)
 ACTIONS = {
+    "new": ("&New Program", "Ctrl+N", SP.SP_FileIcon, "Start an empty program in this cell"),
     "open": ("&Open…", "Ctrl+O", SP.SP_DialogOpenButton, "Open a program (or a cell) file"),
     "save": ("&Save", "Ctrl+S", SP.SP_DialogSaveButton, "Save the program"),
     "save_as": ("Save &As…", "Ctrl+Shift+S", None, "Save the program under a new name"),
@@ -39,6 +40,7 @@ ACTIONS = {
     "view_top": ("&Top", "Ctrl+3", None, "Look from above"),
     "view_iso": ("&Iso", "Ctrl+0", None, "Isometric view"),
     "fit_all": ("Fit &All", "F", None, "Show the whole cell (F)"),
+    "orthographic": ("&Parallel Projection", "O", None, "Parallel instead of perspective projection (O)"),
     "reset_layout": ("Reset &Layout", None, None, "Put the panels back where they started"),
     "help_keys": ("&Mouse and Keys", "F1", None, "How to drive the view and the program"),
     "about": ("&About olp", None, None, ""),
@@ -66,4 +68,19 @@ def make_actions(window, handlers: dict) -> dict[str, QtGui.QAction]:
             action.triggered.connect(handlers[key])
         out[key] = action
     out["loop"].setCheckable(True)
+    out["orthographic"].setCheckable(True)
     return out
+
+
+KEYS_HELP = """3D view
+  left drag: orbit    right / middle drag or Shift+left: pan    wheel: zoom
+  click a target: select its line    F: fit all    Ctrl+0/1/2/3: iso / front / side / top
+  O: parallel / perspective projection
+
+Program
+  Ctrl+T / Ctrl+L: record a PTP / LIN at the robot's pose    Ctrl+U: touch up
+  Del: delete lines    Ctrl+Up / Ctrl+Down: move a line    Ctrl+Z / Ctrl+Y: undo / redo
+
+Simulation
+  Space: play / pause    ← →: step motion by motion    Home / End: start / end
+  F5: run the checks    Ctrl+E: export"""

@@ -55,4 +55,18 @@ def run(cell=None, program=None, argv=None) -> int:
     app = application(argv)
     window = main_window(doc)
     window.raise_()
+    _close_on_ctrl_c(app, window)
     return app.exec()
+
+
+def _close_on_ctrl_c(app, window) -> None:
+    """Ctrl+C in the terminal closes the window (asking about unsaved changes) instead of being
+    swallowed by Qt's event loop: a timer lets Python look at its signals now and then."""
+    import signal
+
+    from PySide6.QtCore import QTimer
+
+    signal.signal(signal.SIGINT, lambda *_: QTimer.singleShot(0, window.close))
+    timer = QTimer(app)
+    timer.timeout.connect(lambda: None)
+    timer.start(250)

@@ -33,6 +33,7 @@ class CheckPanel(QtWidgets.QWidget):
         self.progress.setRange(0, 1000)
         self.progress.setTextVisible(True)
         self.progress.setFormat("")
+        self.progress.setMaximumWidth(360)
         self.summary = QtWidgets.QLabel("Not checked yet.")
         top = QtWidgets.QHBoxLayout()
         top.setContentsMargins(6, 4, 6, 4)
@@ -45,8 +46,11 @@ class CheckPanel(QtWidgets.QWidget):
         self.table.setRootIsDecorated(False)
         self.table.setAlternatingRowColors(True)
         self.table.setUniformRowHeights(True)
-        for col, width in enumerate((26, 46, 70, 100, 420)):
+        for col, width in enumerate((26, 46, 70, 100, 420, 170)):
             self.table.setColumnWidth(col, width)
+        header = self.table.header()
+        header.setStretchLastSection(False)
+        header.setSectionResizeMode(4, QtWidgets.QHeaderView.ResizeMode.Stretch)  # the message gets the room
         self.table.itemSelectionChanged.connect(self._selected)
         layout = QtWidgets.QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)

@@ -36,8 +36,10 @@ class ExportDialog(QtWidgets.QDialog):
         self.description.setWordWrap(True)
         self.description.setStyleSheet("color: #4a5260;")
         self.tabs = QtWidgets.QTabWidget()
-        self.issues = QtWidgets.QLabel()
+        self.issues = QtWidgets.QListWidget()
         self.issues.setWordWrap(True)
+        self.issues.setAlternatingRowColors(True)
+        self.issues.setMinimumHeight(120)
         self.folder = QtWidgets.QLineEdit(settings.get("export_folder") or str(self._default_folder()))
         browse = QtWidgets.QPushButton("Browse…")
         browse.clicked.connect(self._browse)
@@ -56,8 +58,8 @@ class ExportDialog(QtWidgets.QDialog):
         settings_box = QtWidgets.QGroupBox("Settings")
         settings_box.setLayout(self.settings_form)
         left.addWidget(settings_box)
-        left.addWidget(self.issues)
-        left.addStretch(1)
+        left.addWidget(QtWidgets.QLabel("<b>Issues</b>"))
+        left.addWidget(self.issues, 1)
         side = QtWidgets.QWidget()
         side.setLayout(left)
         side.setFixedWidth(300)
@@ -104,7 +106,7 @@ class ExportDialog(QtWidgets.QDialog):
         for name, default in (post.settings.items() if post else []):
             editor = self._setting_editor(default)
             self._setting_editors[name] = editor
-            self.settings_form.addRow(name.replace("_", " "), editor)
+            self.settings_form.addRow(name.replace("_", " ").capitalize(), editor)
         self.refresh()
 
     def _setting_editor(self, default):
@@ -166,11 +168,15 @@ class ExportDialog(QtWidgets.QDialog):
             view.setFont(mono)
             view.setLineWrapMode(QtWidgets.QPlainTextEdit.LineWrapMode.NoWrap)
             self.tabs.addTab(view, name)
-        errors = [i for i in self.preview.issues if i.severity == "error"]
-        others = [i for i in self.preview.issues if i.severity != "error"]
-        lines = [f"<span style='color:#b02018'>error: {i.message}</span>" for i in errors[:8]]
-        lines += [f"{i.severity}: {i.message}" for i in others[:8]]
-        self.issues.setText("<br>".join(lines) if lines else "<span style='color:#2a7a3a'>No issues.</span>")
+        self.issues.clear()
+        order = {"error": 0, "warning": 1, "info": 2}
+        for issue in sorted(self.preview.issues, key=lambda i: order.get(i.severity, 3)):
+            item = QtWidgets.QListWidgetItem(f"{issue.severity}: {issue.message}")
+            item.setForeground(style.SEVERITY.get(issue.severity, style.TEXT))
+            item.setToolTip(issue.message)
+            self.issues.addItem(item)
+        if not self.preview.issues:
+            self.issues.addItem("No issues.")
         self.write_button.setEnabled(True)
 
     def _message(self, text: str) -> None:
@@ -178,7 +184,7 @@ class ExportDialog(QtWidgets.QDialog):
         label.setWordWrap(True)
         label.setAlignment(Qt.AlignmentFlag.AlignCenter)
         self.tabs.addTab(label, "nothing to show")
-        self.issues.setText("")
+        self.issues.clear()
 
     def write(self) -> list:
         if self.preview is None or self.preview.error:

@@ -7,17 +7,14 @@ through small methods (`ask_unsaved`, `ask_restore`, `choose_*`) so tests can an
 
 from __future__ import annotations
 
-import base64
-from pathlib import Path
-
 from PySide6 import QtCore, QtGui, QtWidgets
 from PySide6.QtCore import Qt
 
-from olp.errors import OlpError
-from olp.gui import style
-from olp.gui.actions import make_actions
+from olp.gui.actions import KEYS_HELP, make_actions
 from olp.gui.check_panel import CheckPanel
 from olp.gui.document_holder import DocumentHolder
+from olp.gui.files import DocumentFiles
+from olp.gui.layout import WindowLayout
 from olp.gui.plots import PlotsPanel
 from olp.gui.program_editor import ProgramEditor
 from olp.gui.properties_panel import PropertiesPanel
@@ -25,7 +22,7 @@ from olp.gui.sim_bar import SimulationBar
 from olp.gui.simulation import SimulationDriver
 from olp.gui.view3d import CellView
 from olp.program.instructions import MOVES, Ptp
-from olp.session import Autosaver, Document, Settings, edits, find_recovery, recoveries, services, target_markers
+from olp.session import Autosaver, Document, Settings, edits, services, target_markers
 from olp.session.scene import active_tool
 
 APP_NAME = "olp"
@@ -35,7 +32,7 @@ CURSOR_COALESCE_MS = 50  # while scrubbing, the plots follow at most this often
 CLOCK_EVERY_S = 0.1  # the time display and slider while playing (each repaint is raster work)
 
 
-class MainWindow(QtWidgets.QMainWindow):
+class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
     def __init__(self, settings: Settings | None = None) -> None:
         super().__init__()
         self.settings = settings or Settings()
@@ -47,6 +44,10 @@ class MainWindow(QtWidgets.QMainWindow):
         self.autosaver: Autosaver | None = None
         self._last_cursor = -1.0
         self._last_clock = -1.0
+        self._cursor_timer = QtCore.QTimer(self)
+        self._cursor_timer.setSingleShot(True)
+        self._cursor_timer.setInterval(CURSOR_COALESCE_MS)
+        self._cursor_timer.timeout.connect(self._move_cursor)
         self.actions = make_actions(self, self._handlers())
         self._build_central()
         self._build_docks()
@@ -56,10 +57,6 @@ class MainWindow(QtWidgets.QMainWindow):
         self._connect()
         self._default_state = self.saveState()
         self._restore_layout()
-        self._cursor_timer = QtCore.QTimer(self)
-        self._cursor_timer.setSingleShot(True)
-        self._cursor_timer.setInterval(CURSOR_COALESCE_MS)
-        self._cursor_timer.timeout.connect(self._move_cursor)
         self._autosave_timer = QtCore.QTimer(self)
         self._autosave_timer.timeout.connect(self._autosave_tick)
         self._autosave_timer.start(AUTOSAVE_TICK_MS)
@@ -69,7 +66,8 @@ class MainWindow(QtWidgets.QMainWindow):
 
     def _handlers(self) -> dict:
         return {
-            "open": self.choose_and_open, "save": self.save, "save_as": self.save_as, "revert": self.revert,
+            "new": self.new_program, "open": self.choose_and_open, "save": self.save, "save_as": self.save_as,
+            "revert": self.revert,
             "export": self.export, "quit": self.close, "undo": self.undo, "redo": self.redo,
             "delete": self.delete_lines, "move_up": lambda: self.move_line(-1),
             "move_down": lambda: self.move_line(1), "teach_ptp": lambda: self.teach("PTP"),
@@ -85,6 +83,7 @@ class MainWindow(QtWidgets.QMainWindow):
             "view_side": lambda: self.view.standard_view("side"),
             "view_top": lambda: self.view.standard_view("top"),
             "view_iso": lambda: self.view.standard_view("iso"), "fit_all": lambda: self.view.fit_all(),
+            "orthographic": lambda on: (self.view.set_orthographic(on), self.view.fit_all()),
             "reset_layout": self.reset_layout, "help_keys": self.show_keys, "about": self.show_about,
         }
 
@@ -130,8 +129,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.checks_dock = self._dock("checks", "Checks", self.checks, bottom)
         self.tabifyDockWidget(self.plots_dock, self.checks_dock)
         self.plots_dock.raise_()
-        # room for the teach pendant (issue 8): a right-hand dock tabbed with the properties
-        self.pendant_area = right
+        # the teach pendant (issue 8) comes in through add_dock(), tabbed with the properties
         self._sized = False
         self._fit_on_plan = True
 
@@ -139,6 +137,7 @@ class MainWindow(QtWidgets.QMainWindow):
         a = self.actions
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
+        file_menu.addAction(a["new"])
         file_menu.addAction(a["open"])
         self.recent_menu = file_menu.addMenu("Open &Recent")
         self.cell_programs_menu = file_menu.addMenu("Programs of this &Cell")
@@ -160,8 +159,8 @@ class MainWindow(QtWidgets.QMainWindow):
         for key in ("play", "step_forward", "step_back", "to_start", "to_end", None, "loop", None,
                     "check", "cancel_check"):
             sim.addSeparator() if key is None else sim.addAction(a[key])
-        view = bar.addMenu("&View")
-        for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all", None):
+        view = self.view_menu = bar.addMenu("&View")
+        for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all", "orthographic", None):
             view.addSeparator() if key is None else view.addAction(a[key])
         for dock in (self.program_dock, self.properties_dock, self.plots_dock, self.checks_dock):
             view.addAction(dock.toggleViewAction())
@@ -178,13 +177,13 @@ class MainWindow(QtWidgets.QMainWindow):
         bar.setObjectName("main_toolbar")
         bar.setIconSize(QtCore.QSize(18, 18))
         bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
-        for key in ("open", "save", None, "undo", "redo", None, "check", "export", None):
+        for key in ("new", "open", "save", None, "undo", "redo", None, "check", "export", None):
             bar.addSeparator() if key is None else bar.addAction(self.actions[key])
         views = QtWidgets.QToolButton(self)
         views.setText("View")
         views.setPopupMode(QtWidgets.QToolButton.ToolButtonPopupMode.InstantPopup)
         menu = QtWidgets.QMenu(views)
-        for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all"):
+        for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all", "orthographic"):
             menu.addAction(self.actions[key])
         views.setMenu(menu)
         bar.addWidget(views)
@@ -221,177 +220,18 @@ class MainWindow(QtWidgets.QMainWindow):
         self.checks.checked.connect(self._on_checked)
         self.editor.line_activated.connect(self._go_to_line)
 
-    # -- documents --------------------------------------------------------------------------------
+    # -- documents (opening and saving: olp.gui.files) ----------------------------------------------
 
     @property
     def doc(self) -> Document | None:
         return self.holder.doc
 
-    def open_document(self, cell, program=None, *, offer_recovery: bool = True) -> bool:
-        """Open a cell and one of its programs; asks first if the open one has unsaved edits."""
-        if not self.maybe_keep_changes():
-            return False
-        try:
-            doc = Document.open(cell, program)
-        except OlpError as err:
-            self.show_problem(f"Cannot open: {err}")
-            return False
-        self.show_document(doc, offer_recovery=offer_recovery)
-        return True
-
-    def show_document(self, doc: Document, *, offer_recovery: bool = True) -> None:
-        """Make an already opened Document the window's one."""
-        self._install(doc)
-        if offer_recovery:
-            self._offer_recovery(doc)
-
-    def _install(self, doc: Document) -> None:
-        if self.autosaver is not None:
-            self.autosaver.close()
-        self.holder.set_document(doc)
-        self.autosaver = Autosaver(doc, interval=float(self.settings["autosave_interval_s"]))
-        if doc.path is not None:
-            self._remember(doc.cell_path, doc.path)
-
-    def _offer_recovery(self, doc: Document) -> None:
-        recovery = find_recovery(doc.path, doc.cell_path)
-        if recovery is None:
-            return
-        if self.ask_restore(recovery):
-            try:
-                doc.replace_program(recovery.load(doc.cell), "Restore autosaved program")
-            except OlpError as err:
-                self.show_problem(f"The autosaved copy cannot be read: {err}")
-                return
-            self.autosaver.write()  # the restored state is the new recovery copy
-            self.statusBar().showMessage("Restored the autosaved program; save it to keep it.", 8000)
-        recovery.discard()
-
-    def offer_orphan_recoveries(self) -> None:
-        """At start without a file: offer the newest autosave of a program never saved."""
-        for recovery in recoveries():
-            if recovery.program_path is None and self.ask_restore(recovery):
-                if self.open_document(recovery.cell_path, None, offer_recovery=False):
-                    self.doc.replace_program(recovery.load(self.doc.cell), "Restore autosaved program")
-                recovery.discard()
-                return
-
-    def ask_restore(self, recovery) -> bool:
-        when = QtCore.QDateTime.fromSecsSinceEpoch(int(recovery.saved_at)).toString("yyyy-MM-dd hh:mm:ss")
-        name = recovery.program_path.name if recovery.program_path else "an unsaved program"
-        answer = QtWidgets.QMessageBox.question(
-            self, "Recover unsaved changes",
-            f"olp did not close properly last time. An autosaved copy of {name} from {when} has "
-            "changes that were never saved.\n\nRestore it? (No discards the copy.)",
-            QtWidgets.QMessageBox.StandardButton.Yes | QtWidgets.QMessageBox.StandardButton.No,
-            QtWidgets.QMessageBox.StandardButton.Yes)
-        return answer == QtWidgets.QMessageBox.StandardButton.Yes
-
-    def ask_unsaved(self) -> str:
-        """'save', 'discard' or 'cancel'."""
-        box = QtWidgets.QMessageBox(self)
-        box.setWindowTitle("Unsaved changes")
-        box.setText(f"The program {self.doc.program.name} has unsaved changes.")
-        box.setInformativeText("Save them before closing?")
-        box.setStandardButtons(QtWidgets.QMessageBox.StandardButton.Save
-                               | QtWidgets.QMessageBox.StandardButton.Discard
-                               | QtWidgets.QMessageBox.StandardButton.Cancel)
-        box.setDefaultButton(QtWidgets.QMessageBox.StandardButton.Save)
-        answer = box.exec()
-        return {QtWidgets.QMessageBox.StandardButton.Save: "save",
-                QtWidgets.QMessageBox.StandardButton.Discard: "discard"}.get(
-            QtWidgets.QMessageBox.StandardButton(answer), "cancel")
-
-    def maybe_keep_changes(self) -> bool:
-        """True if it is fine to drop the open document (saved, discarded or clean)."""
-        doc = self.doc
-        if doc is None or not doc.dirty:
-            return True
-        answer = self.ask_unsaved()
-        if answer == "cancel":
-            return False
-        if answer == "save":
-            return self.save()
-        if self.autosaver is not None:
-            self.autosaver.discard()
-        return True
-
-    def choose_and_open(self) -> None:
-        start = str(self.doc.cell_path.parent if self.doc else Path.cwd())
-        path, _ = QtWidgets.QFileDialog.getOpenFileName(self, "Open program or cell", start,
-                                                        "olp files (*.xml);;All files (*)")
-        if path:
-            self.open_path(Path(path))
-
-    def open_path(self, path: Path) -> bool:
-        """A cell.xml opens the cell's first program; a program file opens in the cell above it."""
-        if path.name == "cell.xml" or path.is_dir():
-            return self.open_document(path)
-        for parent in list(path.parents)[:3]:
-            if (parent / "cell.xml").is_file():
-                return self.open_document(parent, path)
-        self.show_problem(f"No cell.xml found above {path}; open the cell first.")
-        return False
-
-    def save(self) -> bool:
-        if self.doc is None:
-            return False
-        if self.doc.path is None:
-            return self.save_as()
-        return self._write(None)
-
-    def save_as(self) -> bool:
-        if self.doc is None:
-            return False
-        folder = (self.doc.path.parent if self.doc.path else self.doc.cell_path.parent / "programs")
-        path = self.choose_save_path(folder / f"{self.doc.program.name}.xml")
-        return bool(path) and self._write(Path(path))
-
-    def choose_save_path(self, suggestion: Path) -> str:
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(self, "Save program as", str(suggestion),
-                                                        "olp programs (*.xml)")
-        return path
-
-    def _write(self, path: Path | None) -> bool:
-        try:
-            written = self.doc.save(path)
-        except OlpError as err:
-            self.show_problem(f"Not saved: {err}")
-            return False
-        self._remember(self.doc.cell_path, written)
-        self.statusBar().showMessage(f"Saved {written}", 5000)
-        return True
-
-    def revert(self) -> None:
-        if self.doc is None or self.doc.path is None:
-            return
-        if self.doc.dirty and QtWidgets.QMessageBox.question(
-                self, "Revert", "Drop all unsaved changes?") != QtWidgets.QMessageBox.StandardButton.Yes:
-            return
-        self.doc.revert()
-
-    def _fill_recent(self) -> None:
-        self.recent_menu.clear()
-        for entry in self.settings.recent:
-            action = self.recent_menu.addAction(entry.label)
-            action.setToolTip(str(entry.program or entry.cell))
-            action.setEnabled(entry.exists)
-            action.triggered.connect(lambda _c=False, e=entry: self.open_document(e.cell, e.program))
-        if not self.settings.recent:
-            self.recent_menu.addAction("(none)").setEnabled(False)
-        else:
-            self.recent_menu.addSeparator()
-            self.recent_menu.addAction("Clear", lambda: (self.settings.clear_recent(), self._save_settings()))
-
-    def _fill_cell_programs(self) -> None:
-        from olp.session import cell_programs
-
-        self.cell_programs_menu.clear()
-        if self.doc is None:
-            return
-        for path in cell_programs(self.doc.cell):
-            action = self.cell_programs_menu.addAction(path.stem)
-            action.triggered.connect(lambda _c=False, p=path: self.open_document(self.doc.cell_path, p))
+    def add_dock(self, name: str, title: str, widget, tab_with=None) -> QtWidgets.QDockWidget:
+        """A further panel (the teach pendant): by default tabbed with the line properties."""
+        dock = self._dock(name, title, widget, Qt.DockWidgetArea.RightDockWidgetArea)
+        self.tabifyDockWidget(tab_with or self.properties_dock, dock)
+        self.view_menu.addAction(dock.toggleViewAction())
+        return dock
 
     # -- editing ----------------------------------------------------------------------------------
 
@@ -692,70 +532,6 @@ class MainWindow(QtWidgets.QMainWindow):
         QtWidgets.QMessageBox.about(self, "About olp", f"olp {__version__}\nOffline programming and "
                                     "teach-pendant simulation for industrial robots.")
 
-    def reset_layout(self) -> None:
-        self.restoreState(self._default_state)
-        for dock in (self.program_dock, self.properties_dock, self.plots_dock):
-            dock.show()
-        self._default_sizes()
-
-    def showEvent(self, event) -> None:
-        super().showEvent(event)
-        if not self._sized:  # dock sizes only take once the window is laid out
-            self._sized = True
-            QtCore.QTimer.singleShot(0, self._default_sizes)
-
-    def _default_sizes(self) -> None:
-        width, height = self.width(), self.height()
-        self.resizeDocks([self.program_dock, self.properties_dock],
-                         [max(540, int(width * 0.32)), max(320, int(width * 0.2))], Qt.Orientation.Horizontal)
-        self.resizeDocks([self.plots_dock], [max(250, int(height * 0.28))], Qt.Orientation.Vertical)
-        QtCore.QTimer.singleShot(0, self.view.fit_all)
-
-    def default_geometry(self) -> None:
-        """85 % of the screen, centred: room for the docks and a useful 3D view."""
-        screen = self.screen().availableGeometry()
-        self.resize(max(1100, int(screen.width() * 0.85)), max(720, int(screen.height() * 0.85)))
-        frame = self.frameGeometry()
-        frame.moveCenter(screen.center())
-        self.move(frame.topLeft())
-
-    def _restore_layout(self) -> None:
-        window = self.settings["window"] or {}
-        if not window.get("geometry"):
-            self.default_geometry()
-        try:
-            if window.get("geometry"):
-                self.restoreGeometry(QtCore.QByteArray(base64.b64decode(window["geometry"])))
-            if window.get("state"):
-                self._sized = self.restoreState(QtCore.QByteArray(base64.b64decode(window["state"])))
-        except (ValueError, TypeError):
-            pass  # a damaged entry: keep the default layout
-        self.sim_bar.override.setValue(int(self.settings["override_percent"]))
-        rate = float(self.settings["playback_rate"])
-        index = self.sim_bar.rate.findData(rate)
-        if index >= 0:
-            self.sim_bar.rate.setCurrentIndex(index)
-        self.actions["loop"].setChecked(bool(self.settings["loop_playback"]))
-        self.simulation.playback.loop = bool(self.settings["loop_playback"])
-
-    def _remember(self, cell, program) -> None:
-        """Recent files are saved at once (the layout only when the window closes)."""
-        self.settings.add_recent(cell, program)
-        try:
-            self.settings.save()
-        except OSError as err:
-            self.show_problem(f"Settings not saved: {err}")
-
-    def _save_settings(self) -> None:
-        self.settings["window"] = {
-            "geometry": base64.b64encode(bytes(self.saveGeometry())).decode("ascii"),
-            "state": base64.b64encode(bytes(self.saveState())).decode("ascii"),
-        }
-        try:
-            self.settings.save()
-        except OSError as err:
-            self.show_problem(f"Settings not saved: {err}")
-
     def _autosave_tick(self) -> None:
         if self.autosaver is not None:
             try:
@@ -773,16 +549,3 @@ class MainWindow(QtWidgets.QMainWindow):
             self.autosaver.close()
         self._save_settings()
         event.accept()
-
-
-KEYS_HELP = """3D view
-  left drag: orbit    right / middle drag or Shift+left: pan    wheel: zoom
-  click a target: select its line    F: fit all    Ctrl+0/1/2/3: iso / front / side / top
-
-Program
-  Ctrl+T / Ctrl+L: record a PTP / LIN at the robot's pose    Ctrl+U: touch up
-  Del: delete lines    Ctrl+Up / Ctrl+Down: move a line    Ctrl+Z / Ctrl+Y: undo / redo
-
-Simulation
-  Space: play / pause    ← →: step motion by motion    Home / End: start / end
-  F5: run the checks    Ctrl+E: export"""

@@ -91,7 +91,9 @@ class PlotsPanel(QtWidgets.QWidget):
         self.legend.clear()
         timeline = None if result is None else result.timeline
         if timeline is None:
-            self.message.setText(result.error if result and result.error else "Nothing planned yet.")
+            empty = "The program has no moves yet: teach one (Ctrl+T) to see its motion here."
+            self.message.setText(result.error if result and result.error else
+                                 empty if result and result.empty else "Nothing planned yet.")
             self.message.setObjectName("bannerError" if result and result.error else "bannerInfo")
             self.message.setStyle(self.message.style())
             self.message.show()

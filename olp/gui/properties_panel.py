@@ -4,10 +4,13 @@ typing in a number merges into one undo step until the field loses focus."""
 
 from __future__ import annotations
 
+import html
+
 from PySide6 import QtCore, QtWidgets
 from PySide6.QtCore import Qt
 
 from olp.session import properties
+from olp.session.rows import line_cells
 
 
 class PropertiesPanel(QtWidgets.QScrollArea):
@@ -52,7 +55,10 @@ class PropertiesPanel(QtWidgets.QScrollArea):
             hint.setStyleSheet("color: #6a7280; padding: 12px;")
             layout.addWidget(hint)
         else:
-            title = QtWidgets.QLabel(f"<b>Line {index + 1}</b>")
+            text = line_cells(doc.program, index).text
+            title = QtWidgets.QLabel(f"<b>Line {index + 1}</b> &nbsp;<span style='color:#4a5260'>"
+                                     f"{html.escape(text[:48])}</span>")
+            title.setToolTip(text)
             layout.addWidget(title)
         group_box, form = None, None
         for f in fields:

@@ -65,6 +65,33 @@ class Body:
         return corners @ self.matrix[:3, :3].T + self.matrix[:3, 3]
 
 
+class FixtureGroup(Body):
+    """All opaque fixtures as one mesh in world coordinates (they never move): one draw call
+    instead of one per fixture. Highlighting tints the vertex range of the named ones."""
+
+    def __init__(self, parts: list[tuple[str, object, np.ndarray, tuple]]) -> None:
+        ranges, pieces, start = {}, [], 0
+        for name, mesh, matrix, rgba in parts:
+            pieces.append((mesh, matrix, rgba))
+            ranges[name] = (start, start + len(mesh.vertices))
+            start += len(mesh.vertices)
+        super().__init__("fixtures", mesh_data(pieces))
+        self.ranges = ranges
+        self._lit: frozenset = frozenset()
+
+    def highlight_names(self, names) -> None:
+        lit = frozenset(n for n in names if n in self.ranges)
+        if lit == self._lit:
+            return
+        self._lit = lit
+        colours = self.data.vertexColors().copy()
+        for name in lit:
+            a, b = self.ranges[name]
+            colours[a:b, :3] = 0.35 * colours[a:b, :3] + 0.65 * HIGHLIGHT_RGBA[:3]
+        data = gl.MeshData(vertexes=self.data.vertexes(), faces=self.data.faces(), vertexColors=colours)
+        self.item.setMeshData(meshdata=data if lit else self.data)
+
+
 class CellBodies:
     """All bodies of a document's cell; `items` go into the view once."""
 
@@ -79,6 +106,7 @@ class CellBodies:
         self._build_tools()
         self._build_parts()
         self.active_tool: str | None = None
+        self._moved: set[str] = set()
         self.set_pose(doc.robot.home, None)
 
     # -- building ---------------------------------------------------------------------------------
@@ -103,18 +131,27 @@ class CellBodies:
             self.tools[tool.name] = Body(tool.name, mesh_data([(mesh, np.eye(4), rgba)]), rgba[3] < 1.0)
 
     def _build_parts(self) -> None:
+        """Parts (which a gripper may move) and translucent fixtures get an item each; the
+        opaque fixtures share one."""
+        static = []
         for part in self.cell.parts:
             mesh = shape_mesh(part.shape, self.cell)
             if mesh is None:
                 continue
             rgba = colour_rgba(part.colour)
+            matrix = self.cell.part_pose(part.name).matrix
+            if part.kind == "fixture" and rgba[3] >= 1.0:
+                static.append((part.name, mesh, matrix, rgba))
+                continue
             body = Body(part.name, mesh_data([(mesh, np.eye(4), rgba)]), rgba[3] < 1.0)
-            body.place(self.cell.part_pose(part.name).matrix)
+            body.place(matrix)
             self.parts[part.name] = body
+        self.fixtures = FixtureGroup(static) if static else None
 
     @property
     def bodies(self) -> list[Body]:
-        return [b for _, b in self.links] + list(self.tools.values()) + list(self.parts.values())
+        group = [self.fixtures] if self.fixtures is not None else []
+        return [b for _, b in self.links] + list(self.tools.values()) + list(self.parts.values()) + group
 
     @property
     def items(self) -> list:
@@ -135,14 +172,13 @@ class CellBodies:
             self.active_tool = tool
         if tool in self.tools:
             self.tools[tool].place(flange)
-        for name, matrix in (carried or {}).items():
-            if name in self.parts:
-                self.parts[name].place(matrix)
+        carried = carried or {}
+        for name in self._moved - carried.keys():  # back before the grip: where the cell puts it
+            self.parts[name].place(self.cell.part_pose(name).matrix)
+        self._moved = {name for name in carried if name in self.parts}
+        for name in self._moved:
+            self.parts[name].place(carried[name])
         return flange
-
-    def reset_parts(self) -> None:
-        for name, body in self.parts.items():
-            body.place(self.cell.part_pose(name).matrix)
 
     # -- highlighting -----------------------------------------------------------------------------
 
@@ -155,6 +191,14 @@ class CellBodies:
             body.highlight(on)
         for name, body in list(self.tools.items()) + list(self.parts.items()):
             body.highlight(name in names)
+        if self.fixtures is not None:
+            self.fixtures.highlight_names(names)
+
+    def is_highlighted(self, name: str) -> bool:
+        body = self.parts.get(name) or self.tools.get(name)
+        if body is not None:
+            return body.highlighted
+        return self.fixtures is not None and name in self.fixtures._lit
 
     def world_points(self) -> np.ndarray:
         visible = [b for b in self.bodies if b.item.visible()]

@@ -71,6 +71,7 @@ class CellView(GLViewMixin, QtOpenGL.QOpenGLWindow):
         self.setFormat(surface)
         self.setFlag(Qt.WindowType.WindowDoesNotAcceptFocus, True)
         self.opts["fov"] = FOV_DEG
+        self.orthographic = False  # parallel projection, as CAD tools offer for standard views
         self._container: QtWidgets.QWidget | None = None
         self.bodies: CellBodies | None = None
         self.frames = 0  # paints so far (the benchmark counts them)
@@ -251,6 +252,23 @@ class CellView(GLViewMixin, QtOpenGL.QOpenGLWindow):
 
     # -- camera -------------------------------------------------------------------------------
 
+    def set_orthographic(self, on: bool) -> None:
+        self.orthographic = bool(on)
+        self.update()
+
+    def projectionMatrix(self, region, viewport):
+        if not self.orthographic:
+            return super().projectionMatrix(region, viewport)
+        x0, y0, w, h = viewport
+        distance = self.opts["distance"]
+        r = distance * math.tan(0.5 * math.radians(self.opts["fov"]))  # the same size at the centre
+        t = r * h / w
+        matrix = QtGui.QMatrix4x4()
+        matrix.ortho(r * ((region[0] - x0) * (2.0 / w) - 1), r * ((region[0] + region[2] - x0) * (2.0 / w) - 1),
+                     t * ((region[1] - y0) * (2.0 / h) - 1), t * ((region[1] + region[3] - y0) * (2.0 / h) - 1),
+                     -100.0 * distance, 100.0 * distance)
+        return matrix
+
     def standard_view(self, name: str) -> None:
         elevation, azimuth = VIEWS[name]
         self.setCameraPosition(elevation=elevation, azimuth=azimuth)
@@ -276,7 +294,9 @@ class CellView(GLViewMixin, QtOpenGL.QOpenGLWindow):
         tan_h = math.tan(math.radians(self.opts["fov"]) / 2)
         tan_v = tan_h * aspect
         offset = local - centre
-        needed = np.maximum(np.abs(offset[:, 0]) / tan_h, np.abs(offset[:, 1]) / tan_v) + offset[:, 2]
+        needed = np.maximum(np.abs(offset[:, 0]) / tan_h, np.abs(offset[:, 1]) / tan_v)
+        if not self.orthographic:
+            needed = needed + offset[:, 2]  # nearer points look bigger
         distance = max(float(needed.max()) * margin, 0.3)
         self.setCameraPosition(pos=QtGui.QVector3D(*(rotation.T @ centre)), distance=distance)
 

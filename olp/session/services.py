@@ -55,6 +55,7 @@ class PlanResult:
     error_time: float | None = None
     warnings: list = field(default_factory=list)
     preview: bool = False
+    empty: bool = False  # nothing to plan yet (no motion instruction): not an error to show
     partial: bool = False  # the timeline stops before error_instruction (planned up to there)
 
     @property
@@ -79,7 +80,7 @@ def plan(snap: Snapshot, override: float = 1.0) -> PlanResult:
 
     result = PlanResult(snap.version)
     if not snap.program.moves():
-        result.error = "the program has no motion instructions"
+        result.empty = True
         return result
     planner, _ = _lookup("olp.motion", "plan")
     try:

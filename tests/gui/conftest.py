@@ -7,8 +7,10 @@ copies of the demo cells, so nothing in the checkout is written.
 
 from __future__ import annotations
 
+import atexit
 import os
 import shutil
+import subprocess
 import sys
 from functools import lru_cache
 from pathlib import Path
@@ -19,6 +21,32 @@ REPO = Path(__file__).resolve().parents[2]
 CELLS = REPO / "cells"
 SHOTS = REPO / "tests" / "_artifacts" / "gui"
 WINDOW_SIZE = (1600, 1000)
+
+
+def _own_display_per_worker() -> None:
+    """Parallel workers (pytest -n 2) each get a private Xvfb: windows of two processes on one
+    X server without a window manager take the focus from each other, and window shortcuts only
+    fire in the active window."""
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1") or 1)
+    xvfb = shutil.which("Xvfb")
+    if workers < 2 or not os.environ.get("DISPLAY") or xvfb is None or os.environ.get("OLP_TEST_OWN_DISPLAY"):
+        return
+    read, write = os.pipe()
+    server = subprocess.Popen([xvfb, "-displayfd", str(write), "-screen", "0", "1600x1000x24", "+extension", "GLX",
+                               "+render", "-noreset", "-nolisten", "tcp"], pass_fds=(write,),
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write)
+    with os.fdopen(read) as pipe:
+        number = pipe.readline().strip()
+    if not number:
+        server.kill()
+        return
+    atexit.register(lambda: (server.terminate(), server.wait(10)))
+    os.environ["DISPLAY"] = f":{number}"
+    os.environ["OLP_TEST_OWN_DISPLAY"] = "1"
+
+
+_own_display_per_worker()
 
 
 @lru_cache(maxsize=1)

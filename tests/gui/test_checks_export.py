@@ -31,13 +31,13 @@ def test_run_checks_and_select_an_issue(make_window, cell_copy, shot, qtbot):
     window.checks.select_issue(row)
     assert window.simulation.playback.time == pytest.approx(issue.time, abs=1e-6)
     assert window.holder.selected == issue.instruction
-    assert window.view.bodies.parts["pillar"].highlighted
+    assert window.view.bodies.is_highlighted("pillar")
     assert window.view.issue_item.visible()
     assert window.editor.model.issue_lines  # the lines with errors are marked
     shot(window, "09_checks_issue_selected")
     shot(window.checks_dock, "10_checks_dock")
     table.clearSelection()
-    assert not window.view.bodies.parts["pillar"].highlighted
+    assert not window.view.bodies.is_highlighted("pillar")
 
 
 def test_cancel_checks(make_window, cell_copy, qtbot):

@@ -131,6 +131,12 @@ def test_standard_views(make_window, cell_copy, shot, qtbot, cell):
                  (points[:, 1] >= -2) & (points[:, 1] <= window.view.height() + 2)
         assert front.all() and inside.all(), f"fit all leaves part of {cell} outside the {name} view"
         shot(window.view, f"05_view_{cell}_{name}")
+    window.actions["orthographic"].trigger()  # parallel projection, fitted again
+    assert window.view.orthographic
+    points, _ = window.view.project(window.view.scene_points())
+    assert points.min() >= -2 and points[:, 0].max() <= window.view.width() + 2
+    shot(window.view, f"05_view_{cell}_top_parallel")
+    window.actions["orthographic"].trigger()
     shot(window, f"06_main_window_{cell}")
     shot(window.program_dock, f"07_program_dock_{cell}")
     window.holder.select(len(window.doc.program.instructions) - 1)
@@ -166,3 +172,24 @@ def test_unsaved_changes_protection(make_window, cell_copy, qtbot, monkeypatch):
     window.close()
     assert not window.isVisible()
     assert load_program(window.doc.path, window.doc.cell).instructions[4].speed == pytest.approx(0.3)
+
+
+def test_new_program_teach_and_save_as(make_window, cell_copy, qtbot, monkeypatch):
+    from olp.gui.main_window import MainWindow
+    from olp.program.io import load_program, program_to_bytes
+
+    folder = cell_copy("kuka_arc_welding")
+    window = make_window(folder)
+    window.actions["new"].trigger()
+    doc = window.doc
+    assert doc.path is None and not doc.program.instructions and not window.banner.isVisible()
+    window.actions["teach_ptp"].trigger()
+    window.actions["add_wait"].trigger()
+    window.actions["teach_lin"].trigger()
+    assert [type(i).__name__ for i in doc.program.instructions] == ["Ptp", "Wait", "Lin"]
+    window.simulation.wait_for_plan()
+    target = folder / "programs" / "taught.xml"
+    monkeypatch.setattr(MainWindow, "choose_save_path", lambda self, suggestion: str(target))
+    qtbot.keyClick(window.editor.table, Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
+    assert doc.path == target and not doc.dirty
+    assert program_to_bytes(load_program(target, doc.cell)) == program_to_bytes(doc.program)  # file rounds to 1 nm
