@@ -1,0 +1,280 @@
+"""Program statements from a curve: taught points and PTP / LIN / CIRC / SPLINE instructions,
+checked against the robot before anything is inserted.
+
+    taught = teach_curve(curve, "workpiece", program, cell, TeachSettings(...), index=5)
+    taught.issues                    # what cannot be reached, collected (olp.sim.report.Issue)
+    insert_into_document(doc, taught, 5)    # one undo step; or insert_into_program(...)
+
+Every point gets the arm configuration and the joints it is reached with (as a pendant stores
+them). The moves are planned with olp.motion once before they are handed out, so a path that
+would cross a singularity between two good points is reported too.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from olp.cell.model import FLANGE
+from olp.geometry import Pose
+from olp.program.instructions import MOVES, Circ, Comment, Lin, Ptp, Spline, targets_of
+from olp.program.targets import CartesianTarget, JointTarget, PointRef
+from olp.sim.report import Issue
+from olp.teach.polyline import Curve
+from olp.teach.reach import PointProblem, ReachResult, ReachSettings, solve_path, spun
+from olp.teach.seam import PathSamples, PathSettings, SeamPlan, path_samples, plan_seam
+
+ROLE_SUFFIX = {"approach": "app", "retract": "ret"}
+
+
+@dataclass(frozen=True)
+class TeachSettings:
+    path: PathSettings = field(default_factory=PathSettings)
+    reach: ReachSettings = field(default_factory=ReachSettings)
+    prefix: str = "S"  # points are called S1_1, S1_2, ..., S1_app, S1_ret (S2_... if S1_ is taken)
+    comment: bool = True  # a comment line before the moves says what they are
+    verify: bool = True  # plan the moves with olp.motion before handing them out
+
+
+@dataclass
+class TaughtPath:
+    plan: SeamPlan
+    frame: str
+    tool: str
+    points: dict[str, CartesianTarget]  # in path order
+    instructions: list
+    issues: list[Issue]
+    reach: ReachResult
+    world: np.ndarray  # (P, 4, 4) TCP poses in world, as taught (tool turn included)
+
+    @property
+    def ok(self) -> bool:
+        return not any(i.severity == "error" for i in self.issues)
+
+    @property
+    def spin(self) -> float:
+        return self.reach.spin
+
+    @property
+    def branch(self):
+        return self.reach.branch
+
+    def summary(self) -> str:
+        counts = ", ".join(f"{n} {kind}" for kind, n in self.plan.counts().items())
+        turn = f"; tool turned {math.degrees(self.spin):+.0f} deg about Z" if abs(self.spin) > 1e-9 else ""
+        problems = sum(1 for i in self.issues if i.severity == "error")
+        state = f"; {problems} problem{'s' if problems != 1 else ''}" if problems else ""
+        return f"{len(self.points)} points: {counts}{turn}{state}"
+
+
+def teach_curve(curve: Curve, frame: str, program, cell, settings: TeachSettings = TeachSettings(), *,
+                index: int | None = None, tool: str | None = None, plan: SeamPlan | None = None) -> TaughtPath:
+    """Statements that take the program's robot along `curve` (coordinates in cell frame `frame`),
+    to be inserted at `index` (default: the end)."""
+    from olp.robot.library import load_robot
+    from olp.sim.reach import tool0_target
+
+    index = len(program.instructions) if index is None else max(0, min(index, len(program.instructions)))
+    placement = cell.robot(program.robot)
+    robot = load_robot(placement.model)
+    tool = tool or tool_before(program, cell, index)
+    near = joints_before(program, cell, robot, placement, index)
+    # base^-1 @ frame, and tcp^-1: a flange pose is left @ tcp_pose @ right
+    left = tool0_target(cell, placement, CartesianTarget(Pose(), frame), FLANGE)
+    right = np.linalg.inv(cell.tool(tool).tcp.matrix)
+    best = None
+    for candidate in [plan] if plan is not None else _plans(curve, settings.path):
+        names = point_names(program, settings.prefix, candidate.roles)
+        found = _solve(robot, cell, placement, candidate, names, frame, tool, near, left, right, settings)
+        if best is None or len(found[0].problems) < len(best[1][0].problems):
+            best = (candidate, found, names)
+        if found[0].ok:
+            break
+    plan, (result, samples), names = best
+    points = _targets(plan, names, frame, result, samples)
+    instructions = _instructions(plan, names, settings, tool)
+    issues = _issues(plan, names, samples, result.problems)
+    world = cell.frame_pose(frame).matrix @ spun(plan.poses, result.spin)
+    return TaughtPath(plan, frame, tool, points, instructions, issues, result, world)
+
+
+def _plans(curve: Curve, path: PathSettings):
+    """The plans to try: X along the path first, then held fixed, for heading 'auto'."""
+    headings = ("path", "fixed") if path.tool.heading == "auto" else (path.tool.heading,)
+    for heading in headings:
+        yield plan_seam(curve, replace(path, tool=replace(path.tool, heading=heading)))
+
+
+def _solve(robot, cell, placement, plan, names, frame, tool, near, left, right, settings):
+    samples = path_samples(plan)
+
+    def flange_of(spin: float) -> np.ndarray:
+        return left @ spun(samples.matrices, spin) @ right
+
+    def verify(result: ReachResult) -> list[PointProblem]:
+        points = _targets(plan, names, frame, result, samples)
+        return _planning_problems(robot, cell, placement, plan, names, points, settings.path, tool, result, samples)
+
+    return solve_path(robot, flange_of, near, settings.reach, verify if settings.verify else None,
+                      steps=samples.planner_steps()), samples
+
+
+# -- what the program has before the insertion point --------------------------------------------
+
+
+def tool_before(program, cell, index: int) -> str:
+    """The tool of the move before `index`, else of the first move after, else the cell's first."""
+    moves = [ins for ins in program.instructions if isinstance(ins, MOVES)]
+    before = [ins for ins in program.instructions[:index] if isinstance(ins, MOVES)]
+    if before:
+        return before[-1].tool
+    if moves:
+        return moves[0].tool
+    return cell.tools[0].name if cell.tools else FLANGE
+
+
+def joints_before(program, cell, robot, placement, index: int) -> np.ndarray:
+    """The joints the robot stands at before line `index`: the last target's taught joints."""
+    from olp.sim.reach import tool0_target
+
+    for ins in reversed(program.instructions[:index]):
+        if not isinstance(ins, MOVES):
+            continue
+        target = program.resolve(targets_of(ins)[-1])
+        if isinstance(target, JointTarget) and len(target.joints) == robot.dof:
+            return np.asarray(target.joints, dtype=float)
+        if isinstance(target, CartesianTarget):
+            if target.joints_hint is not None and len(target.joints_hint) == robot.dof:
+                return np.asarray(target.joints_hint, dtype=float)
+            result = robot.ik(tool0_target(cell, placement, target, ins.tool), branch=target.branch)
+            if result:
+                return result.best
+        break
+    return np.asarray(robot.home, dtype=float)
+
+
+def point_names(program, prefix: str, roles) -> list[str]:
+    """Free names for the path's points: PREFIXn_1, PREFIXn_2, ... with the first free n."""
+    group = 1
+    while any(name.startswith(f"{prefix}{group}_") for name in program.points):
+        group += 1
+    names, k = [], 0
+    for role in roles:
+        if role in ROLE_SUFFIX:
+            names.append(f"{prefix}{group}_{ROLE_SUFFIX[role]}")
+        else:
+            k += 1
+            names.append(f"{prefix}{group}_{k}")
+    return names
+
+
+# -- building -----------------------------------------------------------------------------------
+
+
+def _targets(plan: SeamPlan, names, frame: str, result: ReachResult, samples: PathSamples) -> dict[str, CartesianTarget]:
+    poses = spun(plan.poses, result.spin)
+    out = {}
+    for name, pose, q in zip(names, poses, result.joints[samples.at_pose]):
+        hint = tuple(float(v) for v in q) if np.all(np.isfinite(q)) else None
+        out[name] = CartesianTarget(Pose.from_matrix(pose), frame, result.branch, hint)
+    return out
+
+
+def _instructions(plan: SeamPlan, names, settings: TeachSettings, tool: str) -> list:
+    path = settings.path
+    out = []
+    if settings.comment:
+        tool_settings = path.tool
+        out.append(Comment(
+            f"curve teach: {sum(1 for r in plan.roles if r == 'seam')} points on {1000 * plan.curve.length:.1f} mm, "
+            f"lead {math.degrees(tool_settings.lead):.1f} deg, tilt {math.degrees(tool_settings.tilt):.1f} deg"))
+    for move in plan.moves:
+        refs = [PointRef(names[t]) for t in move.targets]
+        speed = path.speed if move.role == "seam" else path.approach_speed
+        if move.kind == "PTP":
+            out.append(Ptp(refs[0], speed=path.approach_velocity, zone=move.zone, tool=tool))
+        elif move.kind == "LIN":
+            out.append(Lin(refs[0], speed=speed, zone=move.zone, tool=tool))
+        elif move.kind == "CIRC":
+            out.append(Circ(refs[0], refs[1], speed=speed, zone=move.zone, tool=tool))
+        else:
+            out.append(Spline(tuple(refs), speed=speed, zone=move.zone, tool=tool))
+    return out
+
+
+def _planning_problems(robot, cell, placement, plan, names, points, path: PathSettings, tool, result,
+                       samples: PathSamples) -> list[PointProblem]:
+    """Plan the moves after the first from the first point's joints; a MotionError becomes a
+    problem at the point the failing move goes to."""
+    from olp.motion import TargetResolver, plan_instructions
+    from olp.motion.errors import MotionError
+
+    settings = TeachSettings(path=path, comment=False, verify=False)
+    moves = _instructions(plan, names, settings, tool)[1:]
+    resolver = TargetResolver(robot, points, {t.name: t.tcp for t in cell.tools},
+                              {f.name: cell.frame_pose(f.name) for f in cell.frames}, placement.base)
+    try:
+        plan_instructions(robot, moves, start=result.joints[samples.at_pose[plan.moves[0].targets[-1]]],
+                          resolver=resolver)
+    except MotionError as error:
+        k = error.instruction if error.instruction is not None else 0
+        move = plan.moves[k + 1] if k + 1 < len(plan.moves) else plan.moves[-1]
+        message = error.message.split(": ", 1)[-1]
+        sample = int(samples.at_pose[move.targets[-1]])
+        return [PointProblem(sample, "planning", f"the move to it cannot be planned: {message}")]
+    return []
+
+
+def _issues(plan: SeamPlan, names, samples: PathSamples, problems) -> list[Issue]:
+    """One issue per point and kind: a problem between two points belongs to the move's end point."""
+    sample_pose = {int(s): p for p, s in enumerate(samples.at_pose)}
+    seen, out = set(), []
+    for problem in problems:
+        pose = sample_pose.get(problem.index)
+        where = ""
+        if pose is None:
+            pose = plan.moves[int(samples.move[problem.index])].targets[-1]
+            where = "on the way to it: "
+        key = (pose, problem.kind)
+        if key in seen:
+            continue
+        seen.add(key)
+        out.append(Issue("error", problem.kind, f"point {names[pose]}: {where}{problem.message}",
+                         details={"point": names[pose], "index": pose}))
+    return out
+
+
+# -- inserting ----------------------------------------------------------------------------------
+
+
+def _check_names(program, taught: TaughtPath) -> None:
+    taken = [name for name in taught.points if name in program.points]
+    if taken:
+        raise ValueError(f"the program has points {', '.join(taken)} already: teach the curve again")
+
+
+def insert_into_program(program, taught: TaughtPath, index: int | None = None) -> int:
+    """Add the points and insert the instructions at `index` (default: the end); returns the
+    index of the first inserted line."""
+    _check_names(program, taught)
+    index = len(program.instructions) if index is None else max(0, min(index, len(program.instructions)))
+    program.points.update(taught.points)
+    program.instructions[index:index] = list(taught.instructions)
+    return index
+
+
+def insert_into_document(doc, taught: TaughtPath, index: int | None = None) -> int:
+    """The same as one undoable edit of an olp.session Document."""
+    from olp.session.commands import InsertInstruction, SetPoint
+
+    _check_names(doc.program, taught)
+    index = len(doc.program.instructions) if index is None else max(0, min(index, len(doc.program.instructions)))
+    count = len(taught.instructions)
+    with doc.batch(f"Curve teach: {len(taught.points)} points, {count} lines"):
+        for name, target in taught.points.items():
+            doc.execute(SetPoint(name, target, (), f"Teach {name}"))
+        for k, instruction in enumerate(taught.instructions):
+            doc.execute(InsertInstruction(index + k, instruction, f"Insert line {index + k + 1}"))
+    return index
