@@ -12,6 +12,7 @@ from PySide6.QtCore import Qt
 
 from olp.gui.actions import KEYS_HELP, make_actions
 from olp.gui.check_panel import CheckPanel
+from olp.gui.curve_panel import CurvePanel
 from olp.gui.document_holder import DocumentHolder
 from olp.gui.files import DocumentFiles
 from olp.gui.layout import WindowLayout
@@ -129,6 +130,10 @@ class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
         self.checks_dock = self._dock("checks", "Checks", self.checks, bottom)
         self.tabifyDockWidget(self.plots_dock, self.checks_dock)
         self.plots_dock.raise_()
+        self.curves = CurvePanel(self.holder, self.view, self)
+        self.curves_dock = self._dock("curves", "Curve Teaching", self.curves, right)
+        self.tabifyDockWidget(self.properties_dock, self.curves_dock)
+        self.properties_dock.raise_()
         # the teach pendant (issue 8) comes in through add_dock(), tabbed with the properties
         self._sized = False
         self._fit_on_plan = True
@@ -162,7 +167,7 @@ class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
         view = self.view_menu = bar.addMenu("&View")
         for key in ("view_iso", "view_front", "view_side", "view_top", "fit_all", "orthographic", None):
             view.addSeparator() if key is None else view.addAction(a[key])
-        for dock in (self.program_dock, self.properties_dock, self.plots_dock, self.checks_dock):
+        for dock in (self.program_dock, self.properties_dock, self.curves_dock, self.plots_dock, self.checks_dock):
             view.addAction(dock.toggleViewAction())
         view.addSeparator()
         view.addAction(a["reset_layout"])
