@@ -13,7 +13,9 @@ Which files are written is read from the URDF too:
   - a <visual name="accent"> gets the accent parts (motors, joint caps, flange), drawn in a
     second colour (meshes/visual/<link>_accent.stl),
   - the <collision> gets the convex hull of body + accent (meshes/collision/<link>.stl),
-    which is also what PyBullet would make of any mesh on a moving link.
+    which is also what PyBullet would make of any mesh on a moving link; parts that a hull of
+    everything would wrongly fill in (the prongs of a wrist fork) get hulls of their own, each a
+    <collision name="<piece>"> (meshes/collision/<link>_<piece>.stl).
 
     python robots/make_meshes.py               # all robots
     python robots/make_meshes.py --robot ur5e  # one robot
@@ -34,6 +36,7 @@ from lxml import etree
 
 ROOT = Path(__file__).resolve().parent
 MAX_VISUAL_FACES = 4000  # per link, body + accent
+WRIST_CLEARANCE = 0.004  # m: the wrist fork keeps this far from link_5 and link_6 at the A5 limits
 
 # Sections (facets around the circumference) of cylinders: enough to look round, few enough to
 # keep the library small.
@@ -71,8 +74,8 @@ SHAPES: dict[str, dict] = {
                 "motors": [(0.0, 0.0, 0.042, 0.085)]},
         "forearm": {"r_split": 0.052, "r_fork": 0.046, "gap": 0.068, "prong_t": 0.018,
                     "prong_r": 0.046, "fork_back": 0.085},
-        "wrist": {"r": 0.040, "nose_r": 0.036},
-        "flange": {"r": 0.025, "t": 0.008, "collar_r": 0.031, "collar_l": 0.006},
+        "wrist": {"r": 0.040, "nose_r": 0.031},
+        "flange": {"r": 0.025, "t": 0.008, "collar_r": 0.029, "collar_l": 0.006},
     },
     "kuka_kr16_2": {
         "style": "industrial",
@@ -80,18 +83,18 @@ SHAPES: dict[str, dict] = {
         "base": {"plate": (0.520, 0.520, 0.035, 0.060), "foot_r": 0.250, "top": 0.290,
                  "column_r": 0.215, "connector": (-0.250, 0.150, 0.160, 0.120)},
         "carousel": {"turn_r": 0.225, "turn_h": 0.045, "shoulder_r": 0.160,
-                     "shoulder_y": (-0.150, 0.110), "neck_r": 0.190,
+                     "shoulder_y": (-0.150, 0.135), "neck_r": 0.190,
                      "motors": [("y", (0.0, 0.0, -0.150), 0.075, 0.150),
                                 ("z", (-0.115, -0.115, -0.250), 0.066, 0.170)]},
-        "upper": {"y": (0.110, 0.225), "r2": 0.150, "r3": 0.112, "cap_r": 0.100},
-        "arm": {"r3": 0.130, "y": (-0.130, 0.110), "back": -0.230, "front": 0.180,
+        "upper": {"y": (0.135, 0.250), "r2": 0.150, "r3": 0.112, "cap_r": 0.100},
+        "arm": {"r3": 0.130, "y": (-0.130, 0.135), "back": -0.230, "front": 0.180,
                 "w": 0.230, "h": 0.250, "split": 0.340,
                 "motors": [(-0.055, 0.050, 0.052, 0.150), (0.055, 0.050, 0.052, 0.150),
                            (0.0, -0.060, 0.052, 0.150)]},
         "forearm": {"r_split": 0.100, "r_fork": 0.090, "gap": 0.130, "prong_t": 0.032,
                     "prong_r": 0.085, "fork_back": 0.150},
-        "wrist": {"r": 0.075, "nose_r": 0.064},
-        "flange": {"r": 0.050, "t": 0.012, "collar_r": 0.058, "collar_l": 0.015},
+        "wrist": {"r": 0.075, "nose_r": 0.061},
+        "flange": {"r": 0.040, "t": 0.012, "collar_r": 0.046, "collar_l": 0.015},
     },
     "abb_irb120": {
         "style": "industrial",
@@ -107,8 +110,8 @@ SHAPES: dict[str, dict] = {
                 "motors": [(0.0, 0.0, 0.034, 0.008)]},
         "forearm": {"r_split": 0.040, "r_fork": 0.036, "gap": 0.054, "prong_t": 0.013,
                     "prong_r": 0.034, "fork_back": 0.065},
-        "wrist": {"r": 0.031, "nose_r": 0.027},
-        "flange": {"r": 0.020, "t": 0.006, "collar_r": 0.024, "collar_l": 0.004},
+        "wrist": {"r": 0.031, "nose_r": 0.024},
+        "flange": {"r": 0.020, "t": 0.006, "collar_r": 0.022, "collar_l": 0.004},
     },
     "abb_irb2600": {
         "style": "industrial",
@@ -255,11 +258,22 @@ def dome(center, axis, r: float, height: float) -> trimesh.Trimesh:
 
 
 class Parts:
-    """Body and accent meshes of one link."""
+    """Body and accent meshes of one link, and the parts that get a collision hull of their own.
+
+    The collision geometry of a link is the convex hull of its parts, which is fine for a compact
+    housing but fills the gap of a fork: `separate(piece, mesh)` adds a body part and puts it into
+    the convex collision piece `piece` (meshes/collision/<link>_<piece>.stl, a <collision
+    name="piece"> in robot.urdf) instead of the link's main hull.
+    """
 
     def __init__(self):
         self.body: list[trimesh.Trimesh] = []
         self.accent: list[trimesh.Trimesh] = []
+        self.pieces: dict[str, list[trimesh.Trimesh]] = {}
+
+    def separate(self, piece: str, mesh: trimesh.Trimesh, accent: bool = False) -> None:
+        (self.accent if accent else self.body).append(mesh)
+        self.pieces.setdefault(piece, []).append(mesh)
 
 
 def flange(parts: Parts, chain: Chain, link: str, tool: str, f: dict, disc_in_accent: bool = True):
@@ -295,7 +309,8 @@ def build_industrial(chain: Chain, s: dict) -> dict[str, Parts]:
     px, py, pt, pr = b["plate"]
     top = b["top"]
     base = out["base_link"]
-    base.body.append(rounded_box((-px / 2, -py / 2, 0), (px / 2, py / 2, pt), pr, 2))
+    # the plate a hull of its own, not a tent up to the column
+    base.separate("plate", rounded_box((-px / 2, -py / 2, 0), (px / 2, py / 2, pt), pr, 2))
     base.body.append(hull(along((0, 0, pt), Z, 0, 0.01, b["foot_r"]),
                           along((0, 0, top - 0.01), Z, 0, 0.01, b["column_r"])))
     cx, cw, ch, cd = b["connector"]  # x of the back face, width, height, depth
@@ -351,26 +366,8 @@ def build_industrial(chain: Chain, s: dict) -> dict[str, Parts]:
     cap_t = 0.006 * max(1.0, a["r3"] / 0.07)
     l3.accent.append(along((0, 0, 0), Y, ya - cap_t, ya + 0.001, a["r3"] * 0.7))
 
-    # link_4: the rotating forearm tube from the split to the wrist fork, two prongs around A5.
-    l4 = out["link_4"]
-    x_split = a["split"] - a4[0]
-    p5 = chain.pos("link_4", "link_5")
-    x_fork = p5[0] - f["fork_back"]
-    l4.body.append(hull(along((x_split, 0, 0), X, 0, 0.01, f["r_split"]),
-                        along((x_fork, 0, 0), X, -0.01, 0, f["r_fork"])))
-    g, t = f["gap"] / 2, f["prong_t"]
-    for side in (-1, 1):
-        lo, hi = sorted((side * g, side * (g + t)))
-        root = rounded_box((x_fork - 0.02, lo, -f["r_fork"] * 0.95), (x_fork, hi, f["r_fork"] * 0.95),
-                           0.01, 1)
-        l4.body.append(hull(root, along(p5, Y, lo, hi, f["prong_r"])))
-    # a bridge closing the fork behind the wrist housing
-    l4.body.append(hull(along((x_fork - 0.005, 0, 0), X, 0, 0.005, f["r_fork"] * 0.98),
-                        rounded_box((x_fork, -g - t, -f["r_fork"] * 0.9),
-                                    (x_fork + (p5[0] - x_fork - f["prong_r"]) * 0.6 + 0.002, g + t,
-                                     f["r_fork"] * 0.9), 0.01, 1)))
-
     # link_5: the A5 housing between the prongs and the nose towards the flange.
+    g, t = f["gap"] / 2, f["prong_t"]
     w = s["wrist"]
     fl = s["flange"]
     l5 = out["link_5"]
@@ -382,7 +379,62 @@ def build_industrial(chain: Chain, s: dict) -> dict[str, Parts]:
 
     # link_6: collar and flange.
     flange(out["link_6"], chain, "link_6", "tool0", fl)
+
+    # link_4: the rotating forearm tube from the split to the wrist fork, two prongs around A5.
+    # link_5 and link_6 swing between the prongs; the bottom of the fork (the bridge closing it
+    # behind the wrist housing) and the end of the tube sit behind what they sweep up to the A5
+    # limits, as on the real wrist, which cannot hit itself. If the shape table puts the bridge
+    # further forward, the whole fork bottom moves back: the prongs get longer.
+    l4 = out["link_4"]
+    x_split = a["split"] - a4[0]
+    p5 = chain.pos("link_4", "link_5")
+    x_fork = p5[0] - f["fork_back"]
+    x_bridge = x_fork + (p5[0] - x_fork - f["prong_r"]) * 0.6 + 0.002
+    reach = swept_back(chain, "link_5", {"link_5": out["link_5"], "link_6": out["link_6"]},
+                       max(f["r_split"], f["r_fork"]) + WRIST_CLEARANCE)
+    shift = max(0.0, x_bridge - (p5[0] + reach - WRIST_CLEARANCE))
+    x_fork, x_bridge = x_fork - shift, x_bridge - shift
+    l4.body.append(hull(along((x_split, 0, 0), X, 0, 0.01, f["r_split"]),
+                        along((x_fork, 0, 0), X, -0.01, 0, f["r_fork"])))
+    for side in (-1, 1):
+        lo, hi = sorted((side * g, side * (g + t)))
+        root = rounded_box((x_fork - 0.02, lo, -f["r_fork"] * 0.95), (x_fork, hi, f["r_fork"] * 0.95),
+                           0.01, 1)
+        # each prong a collision hull of its own: link_6 swings through the gap between them
+        prong = hull(root, along(p5, Y, lo, hi, f["prong_r"]))
+        l4.separate("fork_left" if side > 0 else "fork_right", prong)
+    # the bridge closing the fork behind the wrist housing
+    l4.body.append(hull(along((x_fork - 0.005, 0, 0), X, 0, 0.005, f["r_fork"] * 0.98),
+                        rounded_box((x_fork, -g - t, -f["r_fork"] * 0.9),
+                                    (x_bridge, g + t, f["r_fork"] * 0.9), 0.01, 1)))
     return out
+
+
+def swept_back(chain: Chain, joint_link: str, parts: dict[str, Parts], height: float) -> float:
+    """How far behind the joint that moves `joint_link` the links `parts` ({link: parts}: that link
+    and those after it, which turn about their own x axes) reach over the joint's range: the
+    smallest x, in the parent's frame at the joint, of their points less than `height` from the
+    parent's x axis (the forearm axis) in z. Zero or negative."""
+    joint = chain.parent_joint[joint_link]
+    limit = joint.find("limit")
+    lower, upper = float(limit.get("lower")), float(limit.get("upper"))
+    axis = _floats(joint.find("axis").get("xyz"), "1 0 0")
+    points = []
+    for link, p in parts.items():
+        vertices = np.vstack([m.vertices for m in p.body + p.accent])
+        t = chain.relative(joint_link, link)
+        spins = [0.0] if link == joint_link else np.radians(np.arange(0, 360, 10))
+        for spin in spins:
+            turn = trimesh.transformations.rotation_matrix(spin, X)[:3, :3]
+            points.append(vertices @ (t[:3, :3] @ turn).T + t[:3, 3])
+    points = np.vstack(points)
+    back = 0.0
+    for angle in np.append(np.arange(lower, upper, np.radians(0.5)), upper):
+        turned = points @ trimesh.transformations.rotation_matrix(angle, axis)[:3, :3].T
+        low = turned[np.abs(turned[:, 2]) < height]
+        if len(low):
+            back = min(back, float(low[:, 0].min()))
+    return back
 
 
 def build_ur(chain: Chain, s: dict) -> dict[str, Parts]:
@@ -404,9 +456,12 @@ def build_ur(chain: Chain, s: dict) -> dict[str, Parts]:
     l1 = out["link_1"]
     p2 = chain.pos("link_1", "link_2")
     a2 = chain.rot("link_1", "link_2") @ Z  # shoulder axis, pointing to the arm side
+    # The tube-and-joint links get a collision hull per housing and tube: one hull of a T or of
+    # two knuckles and a tube would fill the corners between them.
     l1.body.append(along((0, 0, b["housing_top"] + gap), Z, 0, p2[2] - b["housing_top"] - gap, sh["r"] - 0.002))
-    l1.body.append(along(p2, a2, -sh["half"], sh["half"], sh["r"]))
-    l1.accent.append(along(p2, a2, -sh["half"] - cap, -sh["half"] + 0.001, sh["r"] - 0.002))
+    l1.separate("shoulder", along(p2, a2, -sh["half"], sh["half"], sh["r"]))
+    l1.separate("shoulder", along(p2, a2, -sh["half"] - cap, -sh["half"] + 0.001, sh["r"] - 0.002),
+                accent=True)
 
     # link_2: shoulder knuckle and tube offset along the shoulder axis (z of link_2), the elbow
     # housing with its cap on the outside.
@@ -414,22 +469,23 @@ def build_ur(chain: Chain, s: dict) -> dict[str, Parts]:
     p3 = chain.pos("link_2", "link_3")
     uo, fo = s["upper_offset"], s["fore_offset"]
     knuckle_hi = uo + sh["half"] * 0.8
-    l2.body.append(along((0, 0, 0), Z, sh["half"] + gap, knuckle_hi, sh["r"]))
-    l2.body.append(dome((0, 0, knuckle_hi), Z, sh["r"], 0.012))
+    l2.separate("shoulder", along((0, 0, 0), Z, sh["half"] + gap, knuckle_hi, sh["r"]))
+    l2.separate("shoulder", dome((0, 0, knuckle_hi), Z, sh["r"], 0.012))
     l2.body.append(cyl((0, 0, uo), p3 + np.array([0, 0, uo]), s["upper_r"]))
     elbow_lo = fo + s["fore_knuckle_r"] + gap
-    l2.body.append(along(p3, Z, elbow_lo, knuckle_hi, s["elbow_r"]))
-    l2.accent.append(along(p3, Z, knuckle_hi - 0.001, knuckle_hi + cap, s["elbow_r"] - 0.002))
+    l2.separate("elbow", along(p3, Z, elbow_lo, knuckle_hi, s["elbow_r"]))
+    l2.separate("elbow", along(p3, Z, knuckle_hi - 0.001, knuckle_hi + cap, s["elbow_r"] - 0.002),
+                accent=True)
 
     # link_3: forearm knuckle at the elbow, tube, the end knuckle carrying wrist 1.
     l3 = out["link_3"]
     p4 = chain.pos("link_3", "link_4")
     w1_lo = fo + s["fore_knuckle_r"] * 0.9 + gap
-    l3.body.append(along((0, 0, 0), Z, fo - s["fore_knuckle_r"], elbow_lo - gap, s["fore_knuckle_r"]))
-    l3.accent.append(along((0, 0, 0), Z, fo - s["fore_knuckle_r"] - cap, fo - s["fore_knuckle_r"] + 0.001,
-                           s["fore_knuckle_r"] - 0.002))
+    l3.separate("elbow", along((0, 0, 0), Z, fo - s["fore_knuckle_r"], elbow_lo - gap, s["fore_knuckle_r"]))
+    l3.separate("elbow", along((0, 0, 0), Z, fo - s["fore_knuckle_r"] - cap, fo - s["fore_knuckle_r"] + 0.001,
+                               s["fore_knuckle_r"] - 0.002), accent=True)
     l3.body.append(cyl((0, 0, fo), p4 + np.array([0, 0, fo]), s["fore_r"]))
-    l3.body.append(along(p4, Z, fo - s["fore_r"] - 0.004, w1_lo - gap, rw + 0.002))
+    l3.separate("wrist", along(p4, Z, fo - s["fore_r"] - 0.004, w1_lo - gap, rw + 0.002))
 
     # link_4, link_5, link_6: the three wrist housings. Each housing sits on its own axis and
     # reaches past the next axis, which crosses it (a4 = a5 = 0 in the DH table).
@@ -467,9 +523,10 @@ def _round(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     return trimesh.Trimesh(np.round(mesh.vertices, 5), mesh.faces, process=False)
 
 
-def _visual_files(chain: Chain, link: str) -> tuple[str | None, str | None, str | None]:
+def _visual_files(chain: Chain, link: str) -> tuple[str | None, str | None, dict[str | None, str]]:
+    """(body file, accent file, {collision name or None: file}) of a link in robot.urdf."""
     element = chain.links[link]
-    body = accent = collision = None
+    body = accent = None
     for visual in element.findall("visual"):
         mesh = visual.find("geometry/mesh")
         if mesh is None:
@@ -478,23 +535,34 @@ def _visual_files(chain: Chain, link: str) -> tuple[str | None, str | None, str 
             accent = mesh.get("filename")
         elif body is None:
             body = mesh.get("filename")
-    mesh = element.find("collision/geometry/mesh")
-    if mesh is not None:
-        collision = mesh.get("filename")
-    return body, accent, collision
+    collisions = {}
+    for collision in element.findall("collision"):
+        mesh = collision.find("geometry/mesh")
+        if mesh is not None:
+            collisions[collision.get("name")] = mesh.get("filename")
+    return body, accent, collisions
 
 
-def build(name: str) -> dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh | None, trimesh.Trimesh]]:
-    """Build (body, accent, collision) meshes for every link of robot `name`."""
+Meshes = tuple[trimesh.Trimesh, trimesh.Trimesh | None, dict[str | None, trimesh.Trimesh]]
+
+
+def build(name: str) -> dict[str, Meshes]:
+    """Build (body, accent, {collision piece: hull}) meshes for every link of robot `name`; the
+    link's main collision hull is piece None."""
     chain = Chain(ROOT / name / "robot.urdf")
     shape = SHAPES[name]
     parts = BUILDERS[shape["style"]](chain, shape)
     result = {}
     for link, p in parts.items():
+        separate = {id(m) for meshes in p.pieces.values() for m in meshes}
+        main = [m for m in p.body + p.accent if id(m) not in separate]
         body, accent = _merge(p.body), _merge(p.accent)
         body, accent = _round(body), (_round(accent) if accent is not None else None)
-        collision = hull(*(m for m in (body, accent) if m is not None))  # of the rounded vertices
-        result[link] = (body, accent, collision)
+        # hulls of the rounded vertices, like the visual meshes
+        collisions = {None: hull(_round(_merge(main)))}
+        for piece, meshes in p.pieces.items():
+            collisions[piece] = hull(_round(_merge(meshes)))
+        result[link] = (body, accent, collisions)
     return result
 
 
@@ -502,10 +570,14 @@ def files(name: str) -> dict[Path, bytes]:
     """The mesh files of robot `name` as {path: binary STL}, without writing anything."""
     chain = Chain(ROOT / name / "robot.urdf")
     out: dict[Path, bytes] = {}
-    for link, (body, accent, collision) in build(name).items():
-        body_file, accent_file, collision_file = _visual_files(chain, link)
-        if body_file is None or collision_file is None:
+    for link, (body, accent, collisions) in build(name).items():
+        body_file, accent_file, collision_files = _visual_files(chain, link)
+        if body_file is None or None not in collision_files:
             raise SystemExit(f"{name}: link {link} needs a <visual> and a <collision> mesh in robot.urdf")
+        if set(collision_files) != set(collisions):
+            named = sorted(k for k in collisions if k)
+            raise SystemExit(f"{name}: link {link} needs one unnamed <collision> and the named ones "
+                             f"{named} in robot.urdf, found {sorted(map(str, collision_files))}")
         if accent is not None and accent_file is None:
             body = _merge([body, accent])  # the URDF shows one colour: keep the parts anyway
             accent = None
@@ -514,9 +586,12 @@ def files(name: str) -> dict[Path, bytes]:
         faces = len(body.faces) + (len(accent.faces) if accent is not None else 0)
         if faces > MAX_VISUAL_FACES:
             raise SystemExit(f"{name}/{link}: {faces} visual triangles, more than {MAX_VISUAL_FACES}")
-        if not collision.is_watertight:
-            raise SystemExit(f"{name}/{link}: collision hull is not watertight")
-        for mesh, rel in ((body, body_file), (accent, accent_file), (collision, collision_file)):
+        for piece, collision in collisions.items():
+            if not collision.is_watertight:
+                raise SystemExit(f"{name}/{link}: collision hull {piece or ''} is not watertight")
+        meshes = [(body, body_file), (accent, accent_file)]
+        meshes += [(collisions[piece], collision_files[piece]) for piece in collisions]
+        for mesh, rel in meshes:
             if mesh is not None:
                 out[(ROOT / name / rel).resolve()] = mesh.export(file_type="stl")
     return out
@@ -541,13 +616,15 @@ def _num(value: float, scale: float) -> str:
 def inertials(name: str) -> None:
     """Print <inertial> elements: the robot's mass shared by collision-hull volume (or the link
     masses of the shape table), inertia of the hull at uniform density."""
-    meshes = build(name)
+    # a link of several collision pieces: their volumes and moments add up (pieces overlap a
+    # little, which counts twice; an estimate anyway)
+    meshes = {link: trimesh.util.concatenate(list(c.values())) for link, (_, _, c) in build(name).items()}
     shape = SHAPES[name]
-    volume = sum(c.volume for _, _, c in meshes.values())
+    volume = sum(c.volume for c in meshes.values())
     masses = shape.get("link_masses") or {
-        link: shape["mass_kg"] * c.volume / volume for link, (_, _, c) in meshes.items()}
+        link: shape["mass_kg"] * c.volume / volume for link, c in meshes.items()}
     print(f"<!-- {name}: {sum(masses.values()):.4g} kg -->")
-    for link, (_, _, hull_mesh) in meshes.items():
+    for link, hull_mesh in meshes.items():
         mass = masses[link]
         inertia = hull_mesh.moment_inertia * mass / hull_mesh.volume  # about the centre of mass
         com = hull_mesh.center_mass

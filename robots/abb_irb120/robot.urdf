@@ -10,9 +10,9 @@
 <robot name="abb_irb120">
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.0019 0 0.0484" rpy="0 0 0"/>
-      <mass value="5.351"/>
-      <inertia ixx="0.0166" ixy="0" ixz="2.644e-05" iyy="0.0174" iyz="0" izz="0.02456"/>
+      <origin xyz="-0.0025 0 0.049" rpy="0 0 0"/>
+      <mass value="4.967"/>
+      <inertia ixx="0.01416" ixy="0" ixz="8.339e-05" iyy="0.01506" iyz="0" izz="0.01999"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/base_link.stl"/></geometry>
@@ -25,12 +25,16 @@
     <collision>
       <geometry><mesh filename="meshes/collision/base_link.stl"/></geometry>
     </collision>
+    <!-- the plate a hull of its own -->
+    <collision name="plate">
+      <geometry><mesh filename="meshes/collision/base_link_plate.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_1">
     <inertial>
       <origin xyz="0 -0.0083 0.2197" rpy="0 0 0"/>
-      <mass value="8.581"/>
-      <inertia ixx="0.05434" ixy="0" ixz="0" iyy="0.05383" iyz="0.002953" izz="0.02698"/>
+      <mass value="8.986"/>
+      <inertia ixx="0.0569" ixy="0" ixz="0" iyy="0.05637" iyz="0.003093" izz="0.02826"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_1.stl"/></geometry>
@@ -47,8 +51,8 @@
   <link name="link_2">
     <inertial>
       <origin xyz="0 0.0725 0.1225" rpy="0 0 0"/>
-      <mass value="4.051"/>
-      <inertia ixx="0.04423" ixy="0" ixz="0" iyy="0.04717" iyz="-1.014e-05" izz="0.004995"/>
+      <mass value="4.242"/>
+      <inertia ixx="0.04633" ixy="0" ixz="0" iyy="0.0494" iyz="-1.062e-05" izz="0.005231"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_2.stl"/></geometry>
@@ -65,8 +69,8 @@
   <link name="link_3">
     <inertial>
       <origin xyz="0.0052 -0.007 0.0354" rpy="0 0 0"/>
-      <mass value="4.052"/>
-      <inertia ixx="0.01126" ixy="-6.588e-05" ixz="-0.0003806" iyy="0.01423" iyz="-0.0006055" izz="0.01008"/>
+      <mass value="4.243"/>
+      <inertia ixx="0.01179" ixy="-6.9e-05" ixz="-0.0003985" iyy="0.01491" iyz="-0.0006342" izz="0.01056"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_3.stl"/></geometry>
@@ -82,9 +86,9 @@
   </link>
   <link name="link_4">
     <inertial>
-      <origin xyz="0.2076 0 0" rpy="0 0 0"/>
-      <mass value="2.484"/>
-      <inertia ixx="0.002252" ixy="0" ixz="0" iyy="0.01301" iyz="0" izz="0.01324"/>
+      <origin xyz="0.1866 0 0" rpy="0 0 0"/>
+      <mass value="2.089"/>
+      <inertia ixx="0.002091" ixy="0" ixz="0" iyy="0.00832" iyz="0" izz="0.008769"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_4.stl"/></geometry>
@@ -93,12 +97,19 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_4.stl"/></geometry>
     </collision>
+    <!-- the prongs of the wrist fork: hulls of their own, the flange passes between them -->
+    <collision name="fork_left">
+      <geometry><mesh filename="meshes/collision/link_4_fork_left.stl"/></geometry>
+    </collision>
+    <collision name="fork_right">
+      <geometry><mesh filename="meshes/collision/link_4_fork_right.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_5">
     <inertial>
-      <origin xyz="0.0156 0 0" rpy="0 0 0"/>
-      <mass value="0.4519"/>
-      <inertia ixx="0.0002099" ixy="0" ixz="0" iyy="0.0003811" iyz="0" izz="0.0003623"/>
+      <origin xyz="0.0141 0 0" rpy="0 0 0"/>
+      <mass value="0.4443"/>
+      <inertia ixx="0.0001965" ixy="0" ixz="0" iyy="0.0003631" iyz="0" izz="0.0003447"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_5.stl"/></geometry>
@@ -114,9 +125,9 @@
   </link>
   <link name="link_6">
     <inertial>
-      <origin xyz="-0.0053 0 -0.0002" rpy="0 0 0"/>
-      <mass value="0.03025"/>
-      <inertia ixx="8.036e-06" ixy="0" ixz="1.964e-08" iyy="4.338e-06" iyz="0" izz="4.181e-06"/>
+      <origin xyz="-0.0051 0 -0.0004" rpy="0 0 0"/>
+      <mass value="0.02805"/>
+      <inertia ixx="6.556e-06" ixy="0" ixz="1.64e-08" iyy="3.627e-06" iyz="0" izz="3.386e-06"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_6.stl"/></geometry>

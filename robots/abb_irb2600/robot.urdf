@@ -10,9 +10,9 @@
 <robot name="abb_irb2600">
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.0042 0 0.0908" rpy="0 0 0"/>
-      <mass value="69.52"/>
-      <inertia ixx="1.285" ixy="0" ixz="0.008085" iyy="1.42" iyz="0" izz="2.264"/>
+      <origin xyz="-0.0067 0 0.0914" rpy="0 0 0"/>
+      <mass value="64.28"/>
+      <inertia ixx="1.08" ixy="0" ixz="0.01009" iyy="1.193" iyz="0" izz="1.839"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/base_link.stl"/></geometry>
@@ -25,12 +25,16 @@
     <collision>
       <geometry><mesh filename="meshes/collision/base_link.stl"/></geometry>
     </collision>
+    <!-- the plate a hull of its own -->
+    <collision name="plate">
+      <geometry><mesh filename="meshes/collision/base_link_plate.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_1">
     <inertial>
       <origin xyz="0.0619 -0.0193 0.3655" rpy="0 0 0"/>
-      <mass value="91.35"/>
-      <inertia ixx="2.057" ixy="0.2799" ixz="-0.3839" iyy="2.126" iyz="0.1152" izz="2.423"/>
+      <mass value="95.46"/>
+      <inertia ixx="2.149" ixy="0.2925" ixz="-0.4011" iyy="2.222" iyz="0.1204" izz="2.532"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_1.stl"/></geometry>
@@ -47,8 +51,8 @@
   <link name="link_2">
     <inertial>
       <origin xyz="0 0.1591 0.3157" rpy="0 0 0"/>
-      <mass value="39.04"/>
-      <inertia ixx="2.546" ixy="0" ixz="0" iyy="2.673" iyz="-0.0004495" izz="0.2027"/>
+      <mass value="40.8"/>
+      <inertia ixx="2.661" ixy="0" ixz="0" iyy="2.793" iyz="-0.0004693" izz="0.2118"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_2.stl"/></geometry>
@@ -65,8 +69,8 @@
   <link name="link_3">
     <inertial>
       <origin xyz="-0.0262 -0.0057 0.072" rpy="0 0 0"/>
-      <mass value="46.25"/>
-      <inertia ixx="0.4694" ixy="0.005718" ixz="0.03352" iyy="1.023" iyz="-0.01204" izz="0.8828"/>
+      <mass value="48.32"/>
+      <inertia ixx="0.4905" ixy="0.005975" ixz="0.03503" iyy="1.069" iyz="-0.01259" izz="0.9225"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_3.stl"/></geometry>
@@ -82,9 +86,9 @@
   </link>
   <link name="link_4">
     <inertial>
-      <origin xyz="0.5305 0 0" rpy="0 0 0"/>
-      <mass value="23.38"/>
-      <inertia ixx="0.07827" ixy="0" ixz="0" iyy="0.8231" iyz="0" izz="0.8348"/>
+      <origin xyz="0.4903 0 0" rpy="0 0 0"/>
+      <mass value="20.57"/>
+      <inertia ixx="0.07192" ixy="0" ixz="0" iyy="0.5936" iyz="0" izz="0.6105"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_4.stl"/></geometry>
@@ -93,12 +97,19 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_4.stl"/></geometry>
     </collision>
+    <!-- the prongs of the wrist fork: hulls of their own, the flange passes between them -->
+    <collision name="fork_left">
+      <geometry><mesh filename="meshes/collision/link_4_fork_left.stl"/></geometry>
+    </collision>
+    <collision name="fork_right">
+      <geometry><mesh filename="meshes/collision/link_4_fork_right.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_5">
     <inertial>
       <origin xyz="0.0063 0 0" rpy="0 0 0"/>
-      <mass value="2.264"/>
-      <inertia ixx="0.004089" ixy="0" ixz="0" iyy="0.00436" iyz="0" izz="0.004421"/>
+      <mass value="2.366"/>
+      <inertia ixx="0.004274" ixy="0" ixz="0" iyy="0.004556" iyz="0" izz="0.00462"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_5.stl"/></geometry>
@@ -115,8 +126,8 @@
   <link name="link_6">
     <inertial>
       <origin xyz="-0.0094 0 -0.0008" rpy="0 0 0"/>
-      <mass value="0.2005"/>
-      <inertia ixx="0.0002014" ixy="0" ixz="5.08e-07" iyy="0.0001092" iyz="0" izz="0.0001027"/>
+      <mass value="0.2096"/>
+      <inertia ixx="0.0002105" ixy="0" ixz="5.306e-07" iyy="0.0001141" iyz="0" izz="0.0001074"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_6.stl"/></geometry>

@@ -10,9 +10,9 @@
 <robot name="kuka_kr16_2">
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.0021 0 0.1303" rpy="0 0 0"/>
-      <mass value="61.88"/>
-      <inertia ixx="1.524" ixy="0" ixz="0.00327" iyy="1.552" iyz="0" izz="2.249"/>
+      <origin xyz="-0.0037 0 0.1319" rpy="0 0 0"/>
+      <mass value="54.8"/>
+      <inertia ixx="1.215" ixy="0" ixz="0.006787" iyy="1.256" iyz="0" izz="1.682"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/base_link.stl"/></geometry>
@@ -25,12 +25,16 @@
     <collision>
       <geometry><mesh filename="meshes/collision/base_link.stl"/></geometry>
     </collision>
+    <!-- the plate a hull of its own -->
+    <collision name="plate">
+      <geometry><mesh filename="meshes/collision/base_link_plate.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_1">
     <inertial>
-      <origin xyz="0.1195 -0.0421 -0.1498" rpy="0 0 0"/>
-      <mass value="87.46"/>
-      <inertia ixx="2.795" ixy="0.1007" ixz="-0.8541" iyy="3.537" iyz="0.1026" izz="3.074"/>
+      <origin xyz="0.1216 -0.0367 -0.1469" rpy="0 0 0"/>
+      <mass value="93.66"/>
+      <inertia ixx="3.062" ixy="0.06756" ixz="-0.9191" iyy="3.802" iyz="0.06316" izz="3.351"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_1.stl"/></geometry>
@@ -46,9 +50,9 @@
   </link>
   <link name="link_2">
     <inertial>
-      <origin xyz="0.2994 0.1721 0" rpy="0 0 0"/>
-      <mass value="28.43"/>
-      <inertia ixx="0.1921" ixy="-0.0005031" ixz="0" iyy="2.002" iyz="0" izz="1.883"/>
+      <origin xyz="0.2994 0.1971 0" rpy="0 0 0"/>
+      <mass value="29.55"/>
+      <inertia ixx="0.1996" ixy="-0.0005229" ixz="0" iyy="2.08" iyz="0" izz="1.956"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_2.stl"/></geometry>
@@ -64,9 +68,9 @@
   </link>
   <link name="link_3">
     <inertial>
-      <origin xyz="-0.0173 -0.0067 -0.0226" rpy="0 0 0"/>
-      <mass value="40.39"/>
-      <inertia ixx="0.3918" ixy="0.003204" ixz="0.004339" iyy="1.663" iyz="0.005273" izz="1.631"/>
+      <origin xyz="-0.0166 -0.0004 -0.0216" rpy="0 0 0"/>
+      <mass value="44.19"/>
+      <inertia ixx="0.4535" ixy="-0.0002703" ixz="0.004221" iyy="1.779" iyz="0.0005593" izz="1.768"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_3.stl"/></geometry>
@@ -82,9 +86,9 @@
   </link>
   <link name="link_4">
     <inertial>
-      <origin xyz="-0.1322 0 0" rpy="0 0 0"/>
-      <mass value="13.37"/>
-      <inertia ixx="0.07425" ixy="0" ixz="0" iyy="0.2062" iyz="0" izz="0.2135"/>
+      <origin xyz="-0.1823 0 0" rpy="0 0 0"/>
+      <mass value="9.37"/>
+      <inertia ixx="0.06132" ixy="0" ixz="0" iyy="0.1175" iyz="0" izz="0.1333"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_4.stl"/></geometry>
@@ -93,12 +97,19 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_4.stl"/></geometry>
     </collision>
+    <!-- the prongs of the wrist fork: hulls of their own, the flange passes between them -->
+    <collision name="fork_left">
+      <geometry><mesh filename="meshes/collision/link_4_fork_left.stl"/></geometry>
+    </collision>
+    <collision name="fork_right">
+      <geometry><mesh filename="meshes/collision/link_4_fork_right.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_5">
     <inertial>
-      <origin xyz="0.0291 0 0" rpy="0 0 0"/>
-      <mass value="3.208"/>
-      <inertia ixx="0.008846" ixy="0" ixz="0" iyy="0.01413" iyz="0" izz="0.01351"/>
+      <origin xyz="0.0278 0 0" rpy="0 0 0"/>
+      <mass value="3.263"/>
+      <inertia ixx="0.008854" ixy="0" ixz="0" iyy="0.01417" iyz="0" izz="0.01358"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_5.stl"/></geometry>
@@ -114,9 +125,9 @@
   </link>
   <link name="link_6">
     <inertial>
-      <origin xyz="0.144 0 -0.0008" rpy="0 0 0"/>
-      <mass value="0.2667"/>
-      <inertia ixx="0.0004295" ixy="0" ixz="1.241e-06" iyy="0.0002361" iyz="0" izz="0.0002245"/>
+      <origin xyz="0.144 0 -0.0007" rpy="0 0 0"/>
+      <mass value="0.1749"/>
+      <inertia ixx="0.0001777" ixy="0" ixz="6.348e-07" iyy="0.0001016" iyz="0" izz="9.662e-05"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_6.stl"/></geometry>

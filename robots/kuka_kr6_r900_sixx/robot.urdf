@@ -10,9 +10,9 @@
 <robot name="kuka_kr6_r900_sixx">
   <link name="base_link">
     <inertial>
-      <origin xyz="-0.0021 0 0.0774" rpy="0 0 0"/>
-      <mass value="16.29"/>
-      <inertia ixx="0.1329" ixy="0" ixz="0.0005503" iyy="0.1372" iyz="0" izz="0.1918"/>
+      <origin xyz="-0.0039 0 0.0783" rpy="0 0 0"/>
+      <mass value="14.73"/>
+      <inertia ixx="0.108" ixy="0" ixz="0.0008023" iyy="0.1147" iyz="0" izz="0.1459"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/base_link.stl"/></geometry>
@@ -25,12 +25,16 @@
     <collision>
       <geometry><mesh filename="meshes/collision/base_link.stl"/></geometry>
     </collision>
+    <!-- the plate a hull of its own -->
+    <collision name="plate">
+      <geometry><mesh filename="meshes/collision/base_link_plate.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_1">
     <inertial>
       <origin xyz="0.0099 -0.0187 -0.0928" rpy="0 0 0"/>
-      <mass value="16.41"/>
-      <inertia ixx="0.1766" ixy="-0.002934" ixz="-0.01154" iyy="0.1593" iyz="0.004978" izz="0.1169"/>
+      <mass value="17.57"/>
+      <inertia ixx="0.1891" ixy="-0.003142" ixz="-0.01236" iyy="0.1706" iyz="0.005332" izz="0.1252"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_1.stl"/></geometry>
@@ -47,8 +51,8 @@
   <link name="link_2">
     <inertial>
       <origin xyz="0.2067 0.0965 0" rpy="0 0 0"/>
-      <mass value="8.12"/>
-      <inertia ixx="0.01739" ixy="-3.723e-05" ixz="0" iyy="0.2323" iyz="0" izz="0.2221"/>
+      <mass value="8.696"/>
+      <inertia ixx="0.01862" ixy="-3.99e-05" ixz="0" iyy="0.2487" iyz="0" izz="0.2379"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_2.stl"/></geometry>
@@ -65,8 +69,8 @@
   <link name="link_3">
     <inertial>
       <origin xyz="-0.0201 -0.0042 0.0203" rpy="0 0 0"/>
-      <mass value="6.093"/>
-      <inertia ixx="0.01737" ixy="0.0004185" ixz="0.00102" iyy="0.04289" iyz="-0.000366" izz="0.04085"/>
+      <mass value="6.525"/>
+      <inertia ixx="0.0186" ixy="0.0004481" ixz="0.001092" iyy="0.04593" iyz="-0.000392" izz="0.04374"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_3.stl"/></geometry>
@@ -82,9 +86,9 @@
   </link>
   <link name="link_4">
     <inertial>
-      <origin xyz="0.2857 0 0" rpy="0 0 0"/>
-      <mass value="4.399"/>
-      <inertia ixx="0.006803" ixy="0" ixz="0" iyy="0.0461" iyz="0" izz="0.04667"/>
+      <origin xyz="0.2583 0 0" rpy="0 0 0"/>
+      <mass value="3.8"/>
+      <inertia ixx="0.006327" ixy="0" ixz="0" iyy="0.03139" iyz="0" izz="0.03269"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_4.stl"/></geometry>
@@ -93,12 +97,19 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_4.stl"/></geometry>
     </collision>
+    <!-- the prongs of the wrist fork: hulls of their own, the flange passes between them -->
+    <collision name="fork_left">
+      <geometry><mesh filename="meshes/collision/link_4_fork_left.stl"/></geometry>
+    </collision>
+    <collision name="fork_right">
+      <geometry><mesh filename="meshes/collision/link_4_fork_right.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_5">
     <inertial>
-      <origin xyz="0.0144 0 0" rpy="0 0 0"/>
-      <mass value="0.6342"/>
-      <inertia ixx="0.000498" ixy="0" ixz="0" iyy="0.0007556" iyz="0" izz="0.0007129"/>
+      <origin xyz="0.0123 0 0" rpy="0 0 0"/>
+      <mass value="0.6262"/>
+      <inertia ixx="0.0004609" ixy="0" ixz="0" iyy="0.0007188" iyz="0" izz="0.0006725"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_5.stl"/></geometry>
@@ -114,9 +125,9 @@
   </link>
   <link name="link_6">
     <inertial>
-      <origin xyz="-0.0074 0 -0.0003" rpy="0 0 0"/>
-      <mass value="0.05084"/>
-      <inertia ixx="2.236e-05" ixy="0" ixz="5.95e-08" iyy="1.215e-05" iyz="0" izz="1.178e-05"/>
+      <origin xyz="-0.0073 0 -0.0004" rpy="0 0 0"/>
+      <mass value="0.04937"/>
+      <inertia ixx="1.955e-05" ixy="0" ixz="5.704e-08" iyy="1.082e-05" iyz="0" izz="1.029e-05"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_6.stl"/></geometry>

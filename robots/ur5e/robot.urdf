@@ -36,9 +36,9 @@
   </link>
   <link name="link_1">
     <inertial>
-      <origin xyz="0 0.0035 0.1554" rpy="0 0 0"/>
+      <origin xyz="0 0.0027 0.152" rpy="0 0 0"/>
       <mass value="3.761"/>
-      <inertia ixx="0.01004" ixy="0" ixz="0" iyy="0.007936" iyz="-6.108e-05" izz="0.009581"/>
+      <inertia ixx="0.008883" ixy="0" ixz="0" iyy="0.006966" iyz="-0.0001054" izz="0.008498"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_1.stl"/></geometry>
@@ -51,12 +51,16 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_1.stl"/></geometry>
     </collision>
+    <!-- a hull per housing: one hull of the T would fill its corners -->
+    <collision name="shoulder">
+      <geometry><mesh filename="meshes/collision/link_1_shoulder.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_2">
     <inertial>
-      <origin xyz="-0.2059 0 0.1312" rpy="0 0 0"/>
+      <origin xyz="-0.2017 0 0.1347" rpy="0 0 0"/>
       <mass value="8.058"/>
-      <inertia ixx="0.02066" ixy="0" ixz="-0.00221" iyy="0.1891" iyz="0" izz="0.1844"/>
+      <inertia ixx="0.0134" ixy="0" ixz="-0.00207" iyy="0.252" iyz="0" izz="0.249"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_2.stl"/></geometry>
@@ -69,12 +73,19 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_2.stl"/></geometry>
     </collision>
+    <!-- a hull per housing and one of the tube -->
+    <collision name="shoulder">
+      <geometry><mesh filename="meshes/collision/link_2_shoulder.stl"/></geometry>
+    </collision>
+    <collision name="elbow">
+      <geometry><mesh filename="meshes/collision/link_2_elbow.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_3">
     <inertial>
-      <origin xyz="-0.1762 0 0.0048" rpy="0 0 0"/>
+      <origin xyz="-0.174 0 0.0061" rpy="0 0 0"/>
       <mass value="2.846"/>
-      <inertia ixx="0.00401" ixy="0" ixz="0.0005269" iyy="0.05192" iyz="0" izz="0.05146"/>
+      <inertia ixx="0.002704" ixy="0" ixz="0.0005373" iyy="0.06609" iyz="0" izz="0.06576"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_3.stl"/></geometry>
@@ -87,12 +98,19 @@
     <collision>
       <geometry><mesh filename="meshes/collision/link_3.stl"/></geometry>
     </collision>
+    <!-- a hull per housing and one of the tube -->
+    <collision name="elbow">
+      <geometry><mesh filename="meshes/collision/link_3_elbow.stl"/></geometry>
+    </collision>
+    <collision name="wrist">
+      <geometry><mesh filename="meshes/collision/link_3_wrist.stl"/></geometry>
+    </collision>
   </link>
   <link name="link_4">
     <inertial>
       <origin xyz="0 0 0.1158" rpy="0 0 0"/>
       <mass value="1.37"/>
-      <inertia ixx="0.002267" ixy="0" ixz="0" iyy="0.002267" iyz="0" izz="0.0009541"/>
+      <inertia ixx="0.002268" ixy="0" ixz="0" iyy="0.002268" iyz="0" izz="0.0009542"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_4.stl"/></geometry>
@@ -110,7 +128,7 @@
     <inertial>
       <origin xyz="0 0 0.0927" rpy="0 0 0"/>
       <mass value="1.3"/>
-      <inertia ixx="0.001632" ixy="0" ixz="0" iyy="0.001632" iyz="0" izz="0.0009048"/>
+      <inertia ixx="0.001632" ixy="0" ixz="0" iyy="0.001632" iyz="0" izz="0.0009049"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_5.stl"/></geometry>
@@ -128,7 +146,7 @@
     <inertial>
       <origin xyz="0.0001 0 0.0693" rpy="0 0 0"/>
       <mass value="0.365"/>
-      <inertia ixx="0.0002344" ixy="0" ixz="-9.244e-07" iyy="0.0002362" iyz="0" izz="0.0002643"/>
+      <inertia ixx="0.0002344" ixy="0" ixz="-9.235e-07" iyy="0.0002363" iyz="0" izz="0.0002643"/>
     </inertial>
     <visual>
       <geometry><mesh filename="meshes/visual/link_6.stl"/></geometry>
