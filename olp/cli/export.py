@@ -3,7 +3,8 @@
 CELL is a cell folder or its cell.xml; PROGRAM a program file or the name of one in CELL/programs/.
 The program is planned first (so the configuration flags select the joint solution the
 simulation used), written to DIR, then read back and checked (the fidelity check). Prints the
-files written and every issue. Exit code 1 when the post-processor reported errors, 2 for bad input.
+files written and every issue. Exit code 1 when the post-processor reported errors (the files are
+written anyway, to be looked at), 2 for bad input.
 """
 
 from __future__ import annotations

@@ -143,8 +143,8 @@ class PostProcessor:
     """Base of the plugins. Class attributes declare the plugin; methods do the work.
 
     export() and check() must not raise for anything a program can contain: what the target
-    language cannot say becomes an Issue. import_() accepts a file path or the `files` mapping
-    of a PostResult and reports what it cannot map with file:line.
+    language cannot say becomes an Issue. import_() reports what it cannot map with file:line and
+    raises OlpError only for a file it cannot read.
     """
 
     name: ClassVar[str] = ""
@@ -156,7 +156,7 @@ class PostProcessor:
     default_max_moves_per_part: ClassVar[int] = 1000
     encoding: ClassVar[str] = "utf-8"
     newline: ClassVar[str] = "\n"
-    templates: ClassVar[Mapping[str, str]] = {}  # name -> default string.Template text
+    templates: ClassVar[Mapping[str, str]] = {}  # name -> default template text (olp.post.templates)
     settings: ClassVar[Mapping[str, Any]] = {}  # name -> default value
 
     def check(self, program: "Program", cell: "Cell", options: ExportOptions | None = None) -> list[Issue]:
@@ -168,6 +168,9 @@ class PostProcessor:
         raise NotImplementedError
 
     def import_(self, source, *, cell: "Cell | None" = None, main: str | None = None) -> ImportResult:
+        """`source`: a file path (neighbours such as the .dat are found beside it), a PostResult's
+        files mapping (with `main` naming the entry file), or the text of one file. With `cell`,
+        numbers map to the cell's names and points get the joints their flags select."""
         raise NotImplementedError(f"post-processor {self.name!r} cannot import")
 
     @property

@@ -11,7 +11,6 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from olp.program.instructions import SourceLocation
 from olp.program.program import Program
 from olp.program.targets import CartesianTarget, JointTarget, PointRef
 
@@ -101,15 +100,3 @@ def target_differences(a, b, tol: Tolerances = Tolerances()) -> list[str]:
             gap = np.degrees(np.max(np.abs(np.subtract(a.joints_hint, b.joints_hint))))
             out.append(f"joints_hint differs by {gap:.4f} deg")
     return out
-
-
-def without_sources(program: Program) -> Program:
-    """A copy whose instructions carry no source locations (for printing)."""
-    import dataclasses
-
-    return dataclasses.replace(
-        program, instructions=[dataclasses.replace(i, source=None) for i in program.instructions]
-    )
-
-
-__all__ = ["Tolerances", "differences", "target_differences", "SourceLocation", "without_sources"]

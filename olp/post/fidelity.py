@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from olp.geometry import poses_to_matrices
 from olp.post.api import Issue
 from olp.post.solve import TargetSolution, describe
 from olp.program.instructions import targets_of
@@ -37,9 +38,11 @@ def verify(post, program, cell, result, solution=None) -> list[Issue]:
         issues.append(Issue("warning", "fidelity", f"the text holds {len(written)} targets, the program "
                             f"{len(items)}: the check compares them in order as far as they go"))
     robot = solution.robot
+    pairs = list(zip(items, written))
+    geometric = _pose_gaps(cell, pairs)
     checked = 0
-    for item, target in zip(items, written):
-        problem = _compare(program, cell, robot, item, target)
+    for k, (item, target) in enumerate(pairs):
+        problem = _compare(robot, item, target, cell, geometric.get(k))
         if problem is not None:
             issues.append(Issue(problem[0], "fidelity", f"{describe(program, item)}: {problem[1]}", item.index,
                                 getattr(program.instructions[item.index], "source", None)))
@@ -50,7 +53,28 @@ def verify(post, program, cell, result, solution=None) -> list[Issue]:
     return issues
 
 
-def _compare(program, cell, robot, item: TargetSolution, target):
+def _pose_gaps(cell, pairs) -> dict[int, tuple[float, float]]:
+    """(position gap m, rotation gap rad) between the program's and the written Cartesian points, batched."""
+    rows = [k for k, (item, target) in enumerate(pairs)
+            if item.cartesian and isinstance(target, CartesianTarget) and cell.has_frame(target.frame)]
+    if not rows:
+        return {}
+    frames = {}
+    for k in rows:
+        for name in (pairs[k][0].frame, pairs[k][1].frame):
+            if name not in frames:
+                frames[name] = cell.frame_pose(name).matrix
+    expected = np.stack([frames[pairs[k][0].frame] for k in rows]) @ poses_to_matrices([pairs[k][0].pose for k in rows])
+    actual = np.stack([frames[pairs[k][1].frame] for k in rows]) @ poses_to_matrices([pairs[k][1].pose for k in rows])
+    dp = np.linalg.norm(expected[:, :3, 3] - actual[:, :3, 3], axis=1)
+    relative = np.swapaxes(expected[:, :3, :3], 1, 2) @ actual[:, :3, :3]
+    skew = np.stack([relative[:, 2, 1] - relative[:, 1, 2], relative[:, 0, 2] - relative[:, 2, 0],
+                     relative[:, 1, 0] - relative[:, 0, 1]], axis=1)
+    da = np.arctan2(np.linalg.norm(skew, axis=1) / 2, (np.trace(relative, axis1=1, axis2=2) - 1) / 2)
+    return {k: (float(p), float(a)) for k, p, a in zip(rows, dp, da)}
+
+
+def _compare(robot, item: TargetSolution, target, cell, gap):
     if not item.cartesian:
         if not isinstance(target, JointTarget):
             return "error", "an axis point came back as a Cartesian one"
@@ -58,11 +82,9 @@ def _compare(program, cell, robot, item: TargetSolution, target):
         return None if gap <= JOINT_TOL else ("error", f"axis values differ by {math.degrees(gap):.4f} deg")
     if not isinstance(target, CartesianTarget):
         return "error", "a Cartesian point came back as an axis point"
-    if not cell.has_frame(target.frame):
+    if gap is None:
         return "error", f"it came back in frame {target.frame!r}, which the cell does not have"
-    expected = cell.frame_pose(item.frame) @ item.pose
-    actual = cell.frame_pose(target.frame) @ target.pose
-    dp, da = expected.distance(actual)
+    dp, da = gap
     if dp > POSITION_TOL or da > ANGLE_TOL:
         return "error", f"the written pose is {dp * 1000:.4f} mm, {math.degrees(da):.4f} deg away"
     if item.joints_sim is None:

@@ -15,11 +15,13 @@ import numpy as np
 
 from olp.cell.model import FLANGE, WORLD, Cell, check_name
 from olp.errors import OlpError
-from olp.geometry import Pose
+from olp.geometry import Pose, poses_to_matrices
 from olp.post.api import Issue
 from olp.post.kinematics import ANY, ArmSolver, Constraints, code_branch
 from olp.post.names import NameRules, NameTable
-from olp.program.instructions import SourceLocation
+from olp.program.instructions import (
+    Circ, Comment, Gripper, Lin, Ptp, SetOutput, SourceLocation, Spline, Wait, WaitInput,
+)
 
 MAX_BYTES = 200_000_000
 
@@ -30,6 +32,8 @@ class SourceFiles:
 
     def __init__(self, source, main: str | None = None, suffixes: tuple[str, ...] = ()) -> None:
         self._texts: dict[str, str] = {}
+        if isinstance(source, str) and "\n" in source:  # the text of one file
+            source = {f"program{suffixes[0] if suffixes else ''}": source}
         if isinstance(source, Mapping):
             self.folder = None
             self._names = {n.lower(): n for n in source}
@@ -179,16 +183,22 @@ class FlagSolver:
             return [None] * len(self._rows)
         dof = self.robot.dof
         solver = ArmSolver(self.robot)
-        mats = []
-        for pose, frame, tool, *_ in self._rows:
-            frame_pose = self.cell.frame_pose(frame) if self.cell.has_frame(frame) else Pose()
-            tcp = self.cell.tool(tool).tcp if self.cell.has_tool(tool) else Pose()
-            mats.append((self.base.inv() @ frame_pose @ pose @ tcp.inv()).matrix)
+        base_inv = self.base.inv().matrix
+        frames, tools = {}, {}
+        for _, frame, tool, *_ in self._rows:
+            if frame not in frames:
+                pose = self.cell.frame_pose(frame) if self.cell.has_frame(frame) else Pose()
+                frames[frame] = base_inv @ pose.matrix
+            if tool not in tools:
+                tools[tool] = (self.cell.tool(tool).tcp if self.cell.has_tool(tool) else Pose()).inv().matrix
+        left = np.stack([frames[r[1]] for r in self._rows])
+        right = np.stack([tools[r[2]] for r in self._rows])
+        mats = left @ poses_to_matrices([r[0] for r in self._rows]) @ right
         branch = np.array([r[3] for r in self._rows])
         sign = np.array([r[4] if r[4] is not None else [0] * dof for r in self._rows])
         quadrant = np.array([r[5] if r[5] is not None else [ANY] * dof for r in self._rows])
         seeds = np.tile(np.asarray(self.robot.home, dtype=float), (len(mats), 1))
-        q, found, codes = solver.solve(np.array(mats), seeds, Constraints(branch, sign, quadrant))
+        q, found, codes = solver.solve(mats, seeds, Constraints(branch, sign, quadrant))
         out = []
         for r, row in enumerate(self._rows):
             if found[r]:
@@ -202,3 +212,19 @@ class FlagSolver:
 
 def branch_of(code: int):
     return None if code == ANY else code_branch(code)
+
+
+_KINDS = {"ptp": Ptp, "lin": Lin, "set": SetOutput, "wait": Wait, "waitin": WaitInput, "gripper": Gripper,
+          "comment": Comment}
+
+
+def build_instruction(kind: str, fields: dict, targets: list, where: SourceLocation | None):
+    """An instruction from what an importer parsed: kind, keyword fields and its targets in path
+    order. Raises ValueError/TypeError for values the program model rejects."""
+    if kind == "circ":
+        return Circ(targets[0], targets[1], source=where, **fields)
+    if kind == "spline":
+        return Spline(tuple(targets), source=where, **fields)
+    if kind in ("ptp", "lin"):
+        return _KINDS[kind](targets[0], source=where, **fields)
+    return _KINDS[kind](source=where, **fields)

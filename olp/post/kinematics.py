@@ -17,10 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from olp.robot import ik_opw
-from olp.robot.configuration import Branch, ConfigFlags, encode_flags
+from olp.robot.configuration import AbbConfData, Branch, ConfigFlags, KukaStatusTurn, encode_flags
 
 ANY = -99  # "no constraint" in the sign, quadrant and branch arrays
-TURNS = 2.0 * np.pi * np.arange(-2, 3)
 LIMIT_TOL = 1e-10
 # Within this many degrees of 0 (sign) or of a multiple of 90 (quadrant) an axis satisfies either
 # reading: the pose's last decimal moves it that much, and both readings are the same solution.
@@ -66,18 +65,28 @@ class Candidates:
     def __init__(self, solver: ArmSolver, matrices: np.ndarray, q4_hint=None) -> None:
         robot = solver.robot
         q, _ = ik_opw.solve_batch(robot.opw, matrices, q4_hint)  # (N, 8, 6), NaN = unreachable
-        turned = q[..., None] + TURNS  # (N, 8, 6, K)
+        turned = q[..., None] + solver.turns  # (N, 8, 6, K)
         lower = solver.lower[None, None, :, None]
         upper = solver.upper[None, None, :, None]
         self.ok = (turned >= lower - LIMIT_TOL) & (turned <= upper + LIMIT_TOL)  # NaN compares False
         self.q = np.clip(turned, lower, upper)
-        self.deg = np.degrees(solver.sign[None, None, :, None] * self.q + solver.offset[None, None, :, None])
+        self._solver = solver
+        self._deg = None
         flip = (solver.sign[4] * q[..., 4] + solver.offset[4]) < 0.0  # (N, 8), as Robot.ik decides it
         self.code = _ARM_BITS[None, :] + flip.astype(int)
 
+    @property
+    def deg(self) -> np.ndarray:
+        """Axis values as the controller shows them (only flag constraints need them)."""
+        if self._deg is None:
+            s = self._solver
+            self._deg = np.degrees(s.sign[None, None, :, None] * self.q + s.offset[None, None, :, None])
+        return self._deg
+
     def take(self, rows) -> Candidates:
         part = object.__new__(Candidates)
-        part.ok, part.q, part.deg, part.code = self.ok[rows], self.q[rows], self.deg[rows], self.code[rows]
+        part.ok, part.q, part.code, part._solver = self.ok[rows], self.q[rows], self.code[rows], self._solver
+        part._deg = None if self._deg is None else self._deg[rows]
         return part
 
 
@@ -89,6 +98,10 @@ class ArmSolver:
         self.sign = np.asarray(robot.controller.axis_sign or [1.0] * robot.dof, dtype=float)
         self.offset = np.asarray(robot.controller.axis_offset or [0.0] * robot.dof, dtype=float)
         self.closed_form = robot.opw is not None and robot.dof == 6
+        # the whole turns that can bring a value in (-pi, pi] inside the limits
+        low = int(np.ceil((self.lower.min() - np.pi) / (2 * np.pi) - 1e-9))
+        high = int(np.floor((self.upper.max() + np.pi) / (2 * np.pi) + 1e-9))
+        self.turns = 2.0 * np.pi * np.arange(min(low, 0), max(high, 0) + 1)
 
     def candidates(self, matrices: np.ndarray, q4_hint=None) -> Candidates:
         return Candidates(self, np.asarray(matrices, dtype=float), q4_hint)
@@ -153,6 +166,21 @@ class ArmSolver:
                     return False
         return True
 
+    def flags_batch(self, q: np.ndarray, codes: np.ndarray) -> list[ConfigFlags]:
+        """flags() for many solutions at once (N, dof) and (N,)."""
+        deg = np.degrees(self.sign * np.asarray(q, dtype=float) + self.offset)
+        nearest = 90.0 * np.round(deg / 90.0)
+        deg = np.where(np.abs(deg - nearest) < BOUNDARY_TOL, nearest, deg)
+        t = np.sum((deg[:, :6] < 0.0) * (1 << np.arange(min(6, deg.shape[1]))), axis=1)
+        quadrant = np.floor(deg / 90.0).astype(int)
+        out = []
+        for row, code in enumerate(np.asarray(codes).tolist()):
+            branch = _BRANCH_OF[code]
+            s = (code >> 2 & 1) | ((0 if code & 2 else 1) << 1) | ((code & 1) << 2)
+            abb = AbbConfData(int(quadrant[row, 0]), int(quadrant[row, 3]), int(quadrant[row, 5]), code)
+            out.append(ConfigFlags(branch, KukaStatusTurn(s, int(t[row])), abb))
+        return out
+
     def flags(self, q, code: int) -> ConfigFlags:
         """S/T and cf of a solution; an axis on a boundary (within BOUNDARY_TOL) counts as exactly
         on it, as a programmer would write it (A4 = -1e-7 deg is 0: T bit clear, cf4 = 0)."""
@@ -165,3 +193,6 @@ class ArmSolver:
 def _snap(degrees: float) -> float:
     nearest = 90.0 * round(degrees / 90.0)
     return nearest if abs(degrees - nearest) < BOUNDARY_TOL else degrees
+
+
+_BRANCH_OF = {code: code_branch(code) for code in range(8)}

@@ -58,10 +58,17 @@ class NameTable:
         """The name for `original`. With prefixes (KRL's X/F for a point), every prefixed form
         must be free and fit; the base name is returned and all forms are taken."""
         key = (kind, original)
-        if key in self._given:
-            return self._given[key]
+        known = self._given.get(key)
+        if known is not None:
+            return known
         room = max(len(p) for p in prefixes)
         base = sanitise(original, self.rules, room)
+        taken, reserved = self._taken, self.rules.reserved
+        if base == original and all((p + base).upper() not in taken and (p + base).upper() not in reserved
+                                    for p in prefixes):  # the usual case: nothing to change
+            taken.update((p + base).upper() for p in prefixes)
+            self._given[key] = base
+            return base
         candidate, n = base, 0
         while not all(self.is_free(p + candidate) for p in prefixes):
             n += 1

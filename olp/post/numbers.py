@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 
 class NonFiniteNumber(ValueError):
     """A NaN or infinite value was about to be written to a controller file."""
@@ -23,11 +25,12 @@ def fixed(value: float, decimals: int, min_decimals: int = 0) -> str:
         raise NonFiniteNumber(f"{value!r} cannot be written to a controller file")
     text = f"{value:.{decimals}f}"
     if decimals > min_decimals:
-        keep = len(text) - decimals + min_decimals  # index just past the last digit to keep
-        end = len(text)
-        while end > keep and text[end - 1] == "0":
-            end -= 1
-        text = text[: end - 1] if text[end - 1] == "." else text[:end]
+        text = text.rstrip("0")
+        shown = len(text) - text.index(".") - 1
+        if shown < min_decimals:
+            text += "0" * (min_decimals - shown)
+        elif shown == 0:
+            text = text[:-1]
     if text[0] == "-" and not text.strip("-0."):
         text = text[1:]  # -0.000 is 0
     return text
@@ -52,3 +55,28 @@ def integer(value: float) -> str:
     if value != value or value in (math.inf, -math.inf):
         raise NonFiniteNumber(f"{value!r} cannot be written to a controller file")
     return str(int(round(value)))
+
+
+def fixed_rows(values, decimals, min_decimals) -> list[tuple[str, ...]]:
+    """fixed() for every row of an (N, m) array, column j with decimals[j] / min_decimals[j]."""
+    values = np.asarray(values, dtype=float)
+    if values.size and not np.all(np.isfinite(values)):
+        raise NonFiniteNumber(f"{values[~np.isfinite(values)][0]!r} cannot be written to a controller file")
+    specs = [(f".{d}f", d > m, m) for d, m in zip(decimals, min_decimals)]
+    out = []
+    for row in values.tolist():
+        texts = []
+        for value, (spec, strip, minimum) in zip(row, specs):
+            text = format(value, spec)
+            if strip:
+                text = text.rstrip("0")
+                shown = len(text) - text.index(".") - 1
+                if shown < minimum:
+                    text += "0" * (minimum - shown)
+                elif shown == 0:
+                    text = text[:-1]
+            if text[0] == "-" and not text.strip("-0."):
+                text = text[1:]
+            texts.append(text)
+        out.append(tuple(texts))
+    return out

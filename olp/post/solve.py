@@ -20,7 +20,7 @@ from olp.geometry import Pose
 from olp.geometry import rotations as rot
 from olp.post.api import Issue
 from olp.post.kinematics import ANY, ArmSolver, Constraints, branch_code
-from olp.post.numbers import fixed
+from olp.post.numbers import fixed_rows
 from olp.program.instructions import Circ, Lin, Spline, targets_of
 from olp.program.program import Program
 from olp.program.targets import CartesianTarget, JointTarget, PointRef, Target
@@ -160,7 +160,8 @@ def _flange_matrices(cart, cell: Cell, base: Pose, poses_in_frame: np.ndarray) -
 
 
 def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, issues) -> None:
-    row = {id(t): r for r, t in enumerate(cart)}
+    """The simulated solution of every Cartesian target: the taught joints_hint or the planner's
+    sample pick the nearest solution; otherwise the solution nearest the previous target's."""
     n = len(cart)
     seeds = np.zeros((n, robot.dof))
     seeded = np.zeros(n, bool)
@@ -172,9 +173,10 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
             seeds[r], seeded[r] = t.target.joints_hint, True
         elif t.slot == len(targets_of(program.instructions[t.index])) - 1 and t.index in last_of:
             seeds[r], seeded[r] = last_of[t.index], True
+    known = np.array([t.joints_sim is not None for t in cart])
     wanted = np.array([
         branch_code(t.target.branch) if isinstance(t.target, CartesianTarget) and t.target.branch
-        and t.target.joints_hint is None and not seeded[r] else ANY
+        and not seeded[r] else ANY
         for r, t in enumerate(cart)
     ])
     if solver.closed_form:
@@ -182,33 +184,74 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
         solve_rows = lambda rows, s: solver.select(cands.take(rows), s, Constraints(wanted[rows]))  # noqa: E731
     else:
         solve_rows = lambda rows, s: solver.solve(flange[rows], s, Constraints(wanted[rows]))  # noqa: E731
-    found = np.zeros(n, bool)
     solved = np.zeros((n, robot.dof))
+    found = np.zeros(n, bool)
+    codes = np.full(n, ANY)
     rows = np.flatnonzero(seeded)
     if len(rows):
-        solved[rows], found[rows], _ = solve_rows(rows, seeds[rows])
+        solved[rows], found[rows], codes[rows] = solve_rows(rows, seeds[rows])
         for r in rows:
             hint = cart[r].target.joints_hint
             if hint is not None and found[r] and np.max(np.abs(solved[r] - hint)) > HINT_TOLERANCE:
                 issues.append(_issue(program, cart[r], "warning", "hint-mismatch",
                                      "its joints_hint is not a solution of its pose; the nearest solution is used"))
-    previous = np.asarray(robot.home, dtype=float)
+    start = np.asarray(robot.home, dtype=float)
     if trajectory is not None and last_of:
-        previous = last_of[min(last_of)]
-    for t in items:
-        r = row.get(id(t))
-        if r is None:
-            previous = t.joints_sim
-            continue
-        if not seeded[r]:
-            q, ok, _ = solve_rows(np.array([r]), previous[None, :])
-            solved[r], found[r] = q[0], ok[0]
-        if found[r]:
-            t.joints_sim = solved[r]
-            previous = solved[r]
+        start = last_of[min(last_of)]
+    _solve_chained(items, cart, solved, found, codes, ~seeded & ~known, start, solve_rows)
+    for r, t in enumerate(cart):
+        if t.joints_sim is not None:
+            t.code = None
+        elif found[r]:
+            t.joints_sim, t.code = solved[r], int(codes[r])
         else:
             why = "no solution with the taught configuration" if wanted[r] != ANY else "the pose is out of reach"
             issues.append(_issue(program, t, "error", "unreachable", f"no joint solution ({why})"))
+
+
+def _solve_chained(items, cart, solved, found, codes, chained, start, solve_rows, passes: int = 30) -> None:
+    """Targets solved nearest the previous target's solution, as a planner walks the program.
+
+    Sequential by definition, but batched: solve every chained target from its predecessor's
+    current solution and repeat until nothing changes. The fixed point satisfies the same
+    recurrence as the sequential walk, so it is the same answer; after `passes` rounds the rest is
+    walked one by one from the first target that still changed.
+    """
+    row = {id(t): r for r, t in enumerate(cart)}
+    order = [row.get(id(t)) for t in items]  # None: a joint target (known joints)
+    joints = [t.joints_sim for t in items]
+    rows = np.array([r for r in order if r is not None and chained[r]], dtype=int)
+    if not len(rows):
+        return
+
+    def predecessors() -> np.ndarray:
+        out, previous = {}, start
+        for r, q in zip(order, joints):
+            if r is not None:
+                if chained[r]:
+                    out[r] = previous
+                q = solved[r] if found[r] else None
+            previous = previous if q is None else q
+        return np.array([out[r] for r in rows])
+
+    solved[rows], found[rows], codes[rows] = solve_rows(rows, np.tile(start, (len(rows), 1)))
+    changed = np.zeros(len(rows), bool)
+    for _ in range(passes):
+        before_q, before_ok = solved[rows].copy(), found[rows].copy()
+        solved[rows], found[rows], codes[rows] = solve_rows(rows, predecessors())
+        changed = (found[rows] != before_ok) | (found[rows] & np.any(np.abs(solved[rows] - before_q) > 1e-12, axis=1))
+        if not changed.any():
+            return
+    first = rows[int(np.argmax(changed))]
+    previous, walking = start, False  # the slow walk, from the first target that still moved
+    for r, q in zip(order, joints):
+        if r is not None:
+            walking = walking or r == first
+            if walking and chained[r]:
+                q_r, ok, code = solve_rows(np.array([r]), previous[None, :])
+                solved[r], found[r], codes[r] = q_r[0], ok[0], code[0]
+            q = solved[r] if found[r] else None
+        previous = previous if q is None else q
 
 
 def _trajectory_seeds(trajectory, dof: int) -> dict[int, np.ndarray]:
@@ -235,20 +278,19 @@ def _solve_written(program, cell, base, solver, codec, cart, issues) -> None:
     positions = np.array([t.pose.position for t in cart])
     quats = np.array([t.pose.quaternion for t in cart])
     values = codec.encode(positions, quats)
-    decimals, minimum = codec.decimals, codec.min_decimals
-    texts = [tuple(fixed(v, d, m) for v, d, m in zip(row, decimals, minimum)) for row in values.tolist()]
+    texts = fixed_rows(values, codec.decimals, codec.min_decimals)
     written = codec.decode(np.array([[float(x) for x in text] for text in texts]))
     flange = _flange_matrices(cart, cell, base, written)
-    sim = [t.joints_sim is not None for t in cart]
+    sim = np.array([t.joints_sim is not None for t in cart])
+    for t in cart:
+        if t.joints_sim is not None and t.code is None:  # a joint target on a path move
+            t.code = branch_code(solver.robot.branch(t.joints_sim))
     seeds = np.array([t.joints_sim if ok else solver.robot.home for t, ok in zip(cart, sim)], dtype=float)
-    wanted = np.array([branch_code(solver.robot.branch(t.joints_sim)) if ok and not solver.closed_form else ANY
-                       for t, ok in zip(cart, sim)])
-    if solver.closed_form:
-        # the simulated branch, read from the candidates of the exact pose (Robot.branch is slow)
-        sim_flange = _flange_matrices(cart, cell, base, _pose_matrices(cart))
-        _, _, codes = solver.select(solver.candidates(sim_flange, seeds[:, 3]), seeds, Constraints.none(len(cart)))
-        wanted = np.where(sim, codes, ANY)
+    wanted = np.array([t.code if ok else ANY for t, ok in zip(cart, sim)])
     q, found, codes = solver.solve(flange, seeds, Constraints(wanted))
+    good = sim & found
+    flags = iter(solver.flags_batch(q[good], codes[good]))
+    moved = np.max(np.abs(q - seeds), axis=1)
     for r, t in enumerate(cart):
         t.text = texts[r]
         if not sim[r]:
@@ -257,15 +299,12 @@ def _solve_written(program, cell, base, solver, codec, cart, issues) -> None:
             issues.append(_issue(program, t, "error", "rounding",
                                  "rounded to the file's precision it has no solution on its branch"))
             continue
-        t.joints = q[r]
-        t.code = int(codes[r])
-        t.flags = solver.flags(q[r], codes[r])
-        moved = np.max(np.abs(q[r] - t.joints_sim))
-        if moved > WRITTEN_TOLERANCE:
+        t.joints, t.flags = q[r], next(flags)
+        if moved[r] > WRITTEN_TOLERANCE:
             axis = solver.robot.axis_names[int(np.argmax(np.abs(q[r] - t.joints_sim)))]
             issues.append(_issue(
                 program, t, "warning", "singularity",
-                f"rounded to the file's precision, {axis} moves by {np.degrees(moved):.3f} deg: "
+                f"rounded to the file's precision, {axis} moves by {np.degrees(moved[r]):.3f} deg: "
                 "the point is next to a singularity, the controller may turn the wrist differently"))
 
 

@@ -23,6 +23,22 @@ class _Template(string.Template):
     delimiter = "@"
 
 
+def _compile(name: str, text: str) -> str:
+    """The template as a str.format string (fast to fill, no regex per use)."""
+    out, end = [], 0
+    for m in _Template.pattern.finditer(text):
+        out.append(text[end:m.start()].replace("{", "{{").replace("}", "}}"))
+        if m.group("escaped") is not None:
+            out.append("@")
+        elif m.group("invalid") is not None:
+            raise TemplateError(f"template {name!r}: a lone '@' at position {m.start()} (write @@ for a literal @)")
+        else:
+            out.append("{" + (m.group("named") or m.group("braced")) + "}")
+        end = m.end()
+    out.append(text[end:].replace("{", "{{").replace("}", "}}"))
+    return "".join(out)
+
+
 class Templates:
     def __init__(self, defaults: Mapping[str, str], overrides: Mapping[str, str] | None = None) -> None:
         overrides = dict(overrides or {})
@@ -33,18 +49,16 @@ class Templates:
             )
         self.texts = {**defaults, **overrides}
         self.overridden = frozenset(overrides)
-        self._compiled = {name: _Template(text) for name, text in self.texts.items()}
+        self._compiled = {name: _compile(name, text) for name, text in self.texts.items()}
 
     def render(self, template: str, /, **fields) -> str:
         try:
-            return self._compiled[template].substitute(fields)
+            return self._compiled[template].format_map(fields)
         except KeyError as err:
             raise TemplateError(
                 f"template {template!r} uses @{{{err.args[0]}}}, which it is not given; "
                 f"its fields are: {', '.join(sorted(fields)) or 'none'}"
             ) from None
-        except ValueError as err:  # a lone '$'
-            raise TemplateError(f"template {template!r}: {err} (write @@ for a literal @)") from None
 
     def lines(self, template: str, /, **fields) -> list[str]:
         """The rendered template as lines (an empty rendering gives no lines)."""

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from functools import singledispatch
 
+import numpy as np
+
 from olp.post.api import Issue
 from olp.program.instructions import Circ, Gripper, Lin, Ptp, SetOutput, Spline, WaitInput
 from olp.program.targets import CartesianTarget, JointTarget
@@ -30,6 +32,11 @@ def check_program(program, cell, options, robot) -> list[Issue]:
     if signals:
         ctx.add("info", "signals", "the controller's I/O configuration must define the signals "
                 f"{', '.join(signals)}")
+    base = cell.robot(program.robot).base
+    if base != base.identity():
+        (x, y, z), q = base.to_abb()
+        ctx.add("info", "controller-data", f"the robot stands at [[{x:g},{y:g},{z:g}],[{','.join(f'{v:.6g}' for v in q)}]] "
+                "in the cell: the controller's base frame must say the same, or the work objects point elsewhere")
     grips = [i for i, ins in enumerate(program.instructions) if isinstance(ins, Gripper)]
     if grips:
         ctx.add("info", "simulation-only", f"{len(grips)} GRIPPER instruction(s) are written as comments: the "
@@ -123,16 +130,16 @@ def flag_warnings(program, solution) -> list[Issue]:
     names = solution.robot.axis_names
     hits: dict[str, list[str]] = {}
     first = None
-    for t in solution.items:
-        if t.joints is None or t.flags is None:
-            continue
-        degrees = solution.robot.to_controller_deg(t.joints)
-        for a in (0, 3, 5):
-            if abs(degrees[a] - 90.0 * round(degrees[a] / 90.0)) < 1e-3:
-                point = t.point or f"{label(program, t.index)} target"
-                if point not in hits.setdefault(names[a], []):
-                    hits[names[a]].append(point)
-                first = t.index if first is None else first
+    flagged = [t for t in solution.items if t.joints is not None and t.flags is not None]
+    if not flagged:
+        return []
+    degrees = solution.robot.to_controller_deg(np.array([t.joints for t in flagged]))[:, [0, 3, 5]]
+    for row, column in zip(*np.nonzero(np.abs(degrees - 90.0 * np.round(degrees / 90.0)) < 1e-3)):
+        t, axis = flagged[row], (0, 3, 5)[column]
+        point = t.point or f"{label(program, t.index)} target"
+        if point not in hits.setdefault(names[axis], []):
+            hits[names[axis]].append(point)
+        first = t.index if first is None else first
     if not hits:
         return []
     listing = "; ".join(f"{axis}: {', '.join(points[:6])}{' ...' if len(points) > 6 else ''}"

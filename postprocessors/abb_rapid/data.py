@@ -3,6 +3,7 @@ reading any aggregate ([[1,2,3],[1,0,0,0]]) back into nested lists."""
 
 from __future__ import annotations
 
+import json
 import re
 
 from olp.geometry import Pose
@@ -61,6 +62,10 @@ class AggregateError(ValueError):
 def parse(text: str):
     """'[[1,2,3],[1,0,0,0]]' -> [[1.0, 2.0, 3.0], [1.0, 0.0, 0.0, 0.0]]; TRUE/FALSE bools, strings
     without quotes, other words as text."""
+    try:  # numbers only: RAPID's aggregate syntax is JSON's, and json is fast
+        return json.loads(text)
+    except ValueError:
+        pass
     tokens = [m for m in _TOKEN.finditer(text) if m.group().strip()]
     if not tokens:
         raise AggregateError("empty value")

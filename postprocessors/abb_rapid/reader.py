@@ -14,21 +14,17 @@ from olp.cell.model import FLANGE, WORLD
 from olp.errors import OlpError
 from olp.geometry import Pose
 from olp.post.api import ImportResult
-from olp.post.importing import CellMap, FlagSolver, Log, SourceFiles, branch_of, olp_name
+from olp.post.importing import CellMap, FlagSolver, Log, SourceFiles, branch_of, build_instruction, olp_name
 from olp.post.kinematics import ANY
-from olp.program.instructions import (
-    Circ, Comment, Gripper, Lin, Ptp, SetOutput, SourceLocation, Spline, Wait, WaitInput,
-)
+from olp.program.instructions import SourceLocation
 from olp.program.program import Program
 from olp.program.targets import CartesianTarget, JointTarget, PointRef
 from olp.robot.configuration import branch_from_abb_cfx
+from postprocessors.abb_rapid import syntax
 from postprocessors.abb_rapid.data import AggregateError, parse
 from postprocessors.abb_rapid.language import RULES, SPEEDS, ZONES
 from postprocessors.abb_rapid.settings import SETTINGS
 
-_BLOCK = re.compile(r"^(MODULE|ENDMODULE|PROC|ENDPROC|FUNC|ENDFUNC|TRAP|ENDTRAP|IF|ELSE|ELSEIF|ENDIF|FOR|ENDFOR|"
-                    r"WHILE|ENDWHILE|TEST|CASE|DEFAULT|ENDTEST|ERROR|UNDO|BACKWARD|RECORD|ENDRECORD)\b", re.I)
-_DECL = re.compile(r"^(?:LOCAL\s+|TASK\s+)*(CONST|PERS|VAR)\s+(\w+)\s+(\w+)\s*(?::=\s*(.*))?$", re.I | re.S)
 _GRIPPER = re.compile(r"^GRIPPER\s+(CLOSE|OPEN)\s+tool=(\w+)(?:\s+part=(\w+))?", re.I)
 _IGNORED = {"CONFJ", "CONFL", "SINGAREA", "CIRPATHMODE", "TPERASE"}
 MAX_DEPTH = 8
@@ -49,13 +45,6 @@ def read_rapid(source, *, cell=None, main: str | None = None) -> ImportResult:
 
 
 @dataclass
-class _Statement:
-    text: str
-    where: SourceLocation
-    comment: bool = False
-
-
-@dataclass
 class _Point:
     pose: Pose | None = None
     frame: str = WORLD
@@ -73,7 +62,7 @@ class _Reader:
         self.solver = FlagSolver(cell, None, self.log)
         self.robot = self.solver.robot
         self.data: dict[str, tuple[str, str, SourceLocation]] = {}  # NAME -> (type, value, where)
-        self.procs: dict[str, list[_Statement]] = {}
+        self.procs: dict[str, list[syntax.Statement]] = {}
         self.proc_names: dict[str, str] = {}
         self.module = None
         self.description: list[str] = []
@@ -90,7 +79,7 @@ class _Reader:
         display = self.files.display(name)
         proc = None
         declared = False
-        for stmt in _statements(self.files.read(name), display):
+        for stmt in syntax.statements(self.files.read(name), display):
             if stmt.comment:
                 if proc is not None:
                     self.procs[proc].append(stmt)
@@ -116,7 +105,7 @@ class _Reader:
                 self.procs[proc].append(stmt)
                 continue
             declared = True
-            m = _DECL.match(text.rstrip(";"))
+            m = syntax.DECL.match(text.rstrip(";"))
             if m:
                 self.data[m.group(3).upper()] = (m.group(2).lower(), (m.group(4) or "").strip(), stmt.where)
             elif not re.match(r"^(ENDMODULE|FUNC|ENDFUNC|TRAP|ENDTRAP|RECORD|ENDRECORD)\b", text, re.I):
@@ -142,7 +131,8 @@ class _Reader:
                     self._comment(stmt.text, stmt.where)
                 continue
             text = stmt.text.rstrip(";").strip()
-            word = text.split(None, 1)[0].upper() if text else ""
+            match = re.match(r"^\w+", text)
+            word = match.group().upper() if match else ""
             if skip:
                 skip += _opens(word, text)
                 skip -= word in _CLOSERS
@@ -173,7 +163,7 @@ class _Reader:
             self.moves.append(("comment", dict(text=body), [], where))
 
     def _instruction(self, word: str, text: str, where, proc: str, stack: list[str]) -> None:
-        args, options = _arguments(text[len(word):] if word else text)
+        args, options = syntax.arguments(text[len(word):] if word else text)
         if word in ("MOVEJ", "MOVEL", "MOVEC", "MOVEABSJ"):
             return self._move(word, args, options, where)
         if word in ("SETDO", "SET", "RESET"):
@@ -318,7 +308,7 @@ class _Reader:
             return None
 
     def _offset(self, function: str, body: str, frame: str, where):
-        args, options = _arguments(" " + body)
+        args, options = syntax.arguments(" " + body)
         if len(args) != 4:
             self.log.add("warning", "syntax", f"{function} needs a target and 3 offsets", where)
             return None
@@ -442,7 +432,7 @@ class _Reader:
         program.source = self.files.display(self.files.main)
         for kind, fields, targets, where in self.moves:
             try:
-                program.instructions.append(_instruction(kind, fields, [
+                program.instructions.append(build_instruction(kind, fields, [
                     t if isinstance(t, PointRef) else self._final(t) for t in targets], where))
             except (ValueError, TypeError) as err:
                 self.log.add("warning", "value", f"not imported: {err}", where)
@@ -459,79 +449,3 @@ class _Reader:
         return CartesianTarget(p.pose, p.frame, branch, hint)
 
 
-def _instruction(kind: str, fields: dict, targets: list, where):
-    if kind == "ptp":
-        return Ptp(targets[0], source=where, **fields)
-    if kind == "lin":
-        return Lin(targets[0], source=where, **fields)
-    if kind == "circ":
-        return Circ(targets[0], targets[1], source=where, **fields)
-    if kind == "spline":
-        return Spline(tuple(targets), source=where, **fields)
-    if kind == "set":
-        return SetOutput(source=where, **fields)
-    if kind == "wait":
-        return Wait(source=where, **fields)
-    if kind == "waitin":
-        return WaitInput(source=where, **fields)
-    if kind == "gripper":
-        return Gripper(source=where, **fields)
-    return Comment(source=where, **fields)
-
-
-def _statements(text: str, display: str):
-    """Statements (joined across lines until ';', or block lines) and comment lines, with lines."""
-    buffer, start = "", 0
-    for n, raw in enumerate(text.split("\n"), 1):
-        code, comment = _split_comment(raw)
-        code = code.strip()
-        if comment is not None and not code and not buffer:
-            yield _Statement(comment, SourceLocation(display, n), comment=True)
-            continue
-        if not code:
-            continue
-        if not buffer:
-            start = n
-        buffer = f"{buffer} {code}" if buffer else code
-        if buffer.endswith(";") or _BLOCK.match(buffer) or buffer.upper().endswith("THEN"):
-            yield _Statement(buffer, SourceLocation(display, start))
-            buffer = ""
-    if buffer:
-        yield _Statement(buffer, SourceLocation(display, start))
-
-
-def _split_comment(line: str) -> tuple[str, str | None]:
-    quoted = False
-    for i, ch in enumerate(line):
-        if ch == '"':
-            quoted = not quoted
-        elif ch == "!" and not quoted:
-            return line[:i], line[i + 1:]
-    return line, None
-
-
-def _arguments(text: str) -> tuple[list[str], dict[str, str]]:
-    """' p10, v100, z10, tool1 \\WObj:=wobj1' -> (['p10', 'v100', 'z10', 'tool1'], {'WOBJ': 'wobj1'})."""
-    args, options, current, depth, quoted = [], {}, "", 0, False
-    pieces: list[str] = []
-    for ch in text:
-        if ch == '"':
-            quoted = not quoted
-        elif not quoted and ch in "[(":
-            depth += 1
-        elif not quoted and ch in "])":
-            depth -= 1
-        if not quoted and depth == 0 and ch in ",\\":
-            pieces.append(current)
-            current = "\\" if ch == "\\" else ""
-            continue
-        current += ch
-    pieces.append(current)
-    for piece in pieces:
-        piece = piece.strip()
-        if piece.startswith("\\"):
-            name, _, value = piece[1:].partition(":=")
-            options[name.strip().upper()] = value.strip()
-        elif piece:
-            args.append(piece)
-    return args, options

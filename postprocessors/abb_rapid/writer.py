@@ -99,9 +99,11 @@ class RapidWriter:
 
     def _body(self, indices: range) -> list[str]:
         self.lines: list[str] = []
+        emit = _fast_dispatch(type(self))
         for i in indices:
             self.i = i
-            self.emit(self.program.instructions[i], i)
+            ins = self.program.instructions[i]
+            emit(type(ins))(self, ins, i)
         return self._indented(self.lines, 8)
 
     def add(self, template: str, **fields) -> None:
@@ -350,3 +352,11 @@ def _collinear(a, item_b: TargetSolution, item_c: TargetSolution) -> bool:
     if chord < COLLINEAR_MM or np.linalg.norm(b - a) < COLLINEAR_MM or np.linalg.norm(c - b) < COLLINEAR_MM:
         return True
     return np.linalg.norm(np.cross(b - a, c - a)) / chord < COLLINEAR_MM
+
+
+def _fast_dispatch(cls):
+    """The function `emit` dispatches an instruction type to, without singledispatchmethod's
+    per-call wrapper (it builds one on every attribute access)."""
+    import inspect
+
+    return inspect.getattr_static(cls, "emit").dispatcher.dispatch

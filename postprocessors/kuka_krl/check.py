@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from functools import singledispatch
 
+import numpy as np
+
 from olp.cell.model import FLANGE, WORLD
 from olp.post.api import Issue
 from olp.program.instructions import (
@@ -32,6 +34,7 @@ def check_program(program, cell, options, robot) -> list[Issue]:
     for i, ins in enumerate(program.instructions):
         _check(ins, i, ctx)
     _check_advance_stops(program, issues)
+    issues += _controller_data(program, cell)
     grips = [i for i, ins in enumerate(program.instructions) if isinstance(ins, Gripper)]
     if grips:
         issues.append(Issue("info", "simulation-only", f"{len(grips)} GRIPPER instruction(s) are written as "
@@ -153,6 +156,32 @@ def _(ins, i, ctx) -> None:
     pass
 
 
+def _controller_data(program, cell) -> list[Issue]:
+    """The data on the controller the program relies on: it must match the cell."""
+    from postprocessors.kuka_krl.data import frame
+
+    tools = sorted({ins.tool for _, ins in program.moves()} - {FLANGE})
+    frames = sorted({t.frame for _, ins in program.moves() for t in program.resolved_targets(ins)
+                     if isinstance(t, CartesianTarget)} - {WORLD})
+    lines = []
+    for name in tools:
+        tool = cell.tool(name)
+        if tool.number is not None:
+            cog = ",".join(f"{v * 1000:g}" for v in tool.cog)
+            lines.append(f"TOOL_DATA[{tool.number}] = {frame(tool.tcp)} ({name}; LOAD_DATA[{tool.number}]: "
+                         f"{tool.mass:g} kg at {cog} mm)")
+    for name in frames:
+        number = cell.frame(name).number
+        if number is not None:
+            lines.append(f"BASE_DATA[{number}] = {frame(cell.frame_pose(name))} ({name})")
+    base = cell.robot(program.robot).base
+    if base != base.identity():
+        lines.append(f"$ROBROOT = {frame(base)} (where the robot stands in the cell)")
+    if not lines:
+        return []
+    return [Issue("info", "controller-data", "the program uses the controller's " + "; ".join(lines))]
+
+
 def _check_advance_stops(program, issues: list[Issue]) -> None:
     last = None  # the last move and whether it approximates
     for i, ins in enumerate(program.instructions):
@@ -177,15 +206,16 @@ def flag_warnings(program, solution) -> list[Issue]:
     names = solution.robot.axis_names
     hits: dict[str, list[str]] = {}
     first = None
-    for t in solution.items:
-        if t.joints is None or t.flags is None:
-            continue
-        for a, v in enumerate(solution.robot.to_controller_deg(t.joints)):
-            if abs(v) < 1e-3:
-                point = t.point or f"{label(program, t.index)} target"
-                if point not in hits.setdefault(names[a], []):
-                    hits[names[a]].append(point)
-                first = t.index if first is None else first
+    flagged = [t for t in solution.items if t.joints is not None and t.flags is not None]
+    if not flagged:
+        return []
+    degrees = solution.robot.to_controller_deg(np.array([t.joints for t in flagged]))
+    for row, axis in zip(*np.nonzero(np.abs(degrees) < 1e-3)):
+        t = flagged[row]
+        point = t.point or f"{label(program, t.index)} target"
+        if point not in hits.setdefault(names[axis], []):
+            hits[names[axis]].append(point)
+        first = t.index if first is None else first
     if not hits:
         return []
     listing = "; ".join(f"{axis}: {', '.join(points[:6])}{' ...' if len(points) > 6 else ''}"

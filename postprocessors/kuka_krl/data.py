@@ -63,11 +63,31 @@ def parse_aggregate(text: str) -> dict:
     Keys are upper case; numbers become floats (binary 'B101' and hex 'H1F' literals ints),
     TRUE/FALSE bools, #ENUM and strings stay text.
     """
+    flat = _flat(text)
+    if flat is not None:
+        return flat
     tokens = [m for m in _TOKEN.finditer(text) if m.group().strip()]
     value, end = _aggregate(tokens, 0, text)
     if end != len(tokens):
         raise AggregateError(f"unexpected {tokens[end].group().strip()!r} after the aggregate")
     return value
+
+
+def _flat(text: str) -> dict | None:
+    """The common case fast: one level, no strings ({X 1.0,Y 2.0,...,S 6,T 35})."""
+    text = text.strip()
+    if not (text.startswith("{") and text.endswith("}")):
+        return None
+    inner = text[1:-1]
+    if "{" in inner or '"' in inner:
+        return None
+    out = {}
+    for part in inner.split(","):
+        key, _, value = part.strip().partition(" ")
+        if not key or not value.strip():
+            return None
+        out[key.upper().rstrip("[]")] = scalar(value)
+    return out
 
 
 def _aggregate(tokens, i: int, text: str):
@@ -97,6 +117,10 @@ def _aggregate(tokens, i: int, text: str):
 
 
 def scalar(text: str):
+    try:
+        return float(text)  # the usual case; float() ignores surrounding blanks
+    except ValueError:
+        pass
     t = text.strip()
     upper = t.upper()
     if upper in ("TRUE", "FALSE"):

@@ -125,9 +125,11 @@ class KrlWriter:
         dat.append("EXT BAS (BAS_COMMAND :IN,REAL :IN )")
         for call in calls:
             src += self.templates.lines("call", name=call)
+        emit = _fast_dispatch(type(self))
         for i in indices:
             self.i = i
-            self.emit(self.program.instructions[i], i)
+            ins = self.program.instructions[i]
+            emit(type(ins))(self, ins, i)
         src += self.templates.lines("src_footer", name=name)
         src.append("END")
         dat += self.templates.lines("dat_footer", name=name)
@@ -336,8 +338,13 @@ class KrlWriter:
         return f"{{X {x},Y {y},Z {z},A {a},B {b},C {c}{status}}}"
 
     def _counted(self, key: str, stem: str, prefix: str) -> str:
+        """PDAT7 (declared as PPDAT7), CPDAT3 (LCPDAT3): numbered as the pendant numbers them."""
         self.counts[key] += 1
-        return self.names.name(f"{stem}{self.counts[key]}", key, (prefix,))
+        name = f"{stem}{self.counts[key]}"
+        if self.names.is_free(prefix + name):
+            self.names.reserve([prefix + name])
+            return name
+        return self.names.name(name, key, (prefix,))
 
     # -- tool, base, speeds -----------------------------------------------------------------
 
@@ -440,3 +447,11 @@ def _same_fdat(a: tuple[int, int], b: tuple[int, int], item: TargetSolution) -> 
 
 def _block(lines: list[str]) -> str:
     return "".join(line + "\n" for line in lines)
+
+
+def _fast_dispatch(cls):
+    """The function `emit` dispatches an instruction type to, without singledispatchmethod's
+    per-call wrapper (it builds one on every attribute access)."""
+    import inspect
+
+    return inspect.getattr_static(cls, "emit").dispatcher.dispatch

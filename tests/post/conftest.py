@@ -14,11 +14,8 @@ from olp.geometry import Pose
 
 REPO = Path(__file__).resolve().parents[2]
 CELLS = REPO / "cells"
-DEMOS = [
-    ("kuka_arc_welding", "weld_seams"),
-    ("abb_pick_and_place", "pick_and_place"),
-    ("collision_demo", "deburr_naive"),
-]
+# every demo program: (cell folder, program name)
+DEMOS = sorted((p.parent.parent.name, p.stem) for p in CELLS.glob("*/programs/*.xml"))
 EXPORTS = [("kuka_krl", "inline"), ("kuka_krl", "plain"), ("abb_rapid", "module")]
 
 

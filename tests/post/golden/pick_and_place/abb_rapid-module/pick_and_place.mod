@@ -22,7 +22,7 @@ MODULE pick_and_place
         ConfL \On;
         MoveAbsJ home, v5000, fine, vacuum;
         ! box 1
-        MoveJ pick1_above, v4000, z30, vacuum \WObj:=conveyor;
+        MoveJ pick1_above, v4000, fine, vacuum \WObj:=conveyor;
         WaitDI part_present, 1 \MaxTime:=10;
         MoveL pick1, v200, fine, vacuum \WObj:=conveyor;
         SetDO vacuum_on, 1;
@@ -38,7 +38,7 @@ MODULE pick_and_place
         SetDO blow_off, 0;
         MoveL place1_above, v400, z20, vacuum \WObj:=pallet;
         ! box 2
-        MoveJ pick2_above, v4000, z30, vacuum \WObj:=conveyor;
+        MoveJ pick2_above, v4000, fine, vacuum \WObj:=conveyor;
         WaitDI part_present, 1 \MaxTime:=10;
         MoveL pick2, v200, fine, vacuum \WObj:=conveyor;
         SetDO vacuum_on, 1;
@@ -54,7 +54,7 @@ MODULE pick_and_place
         SetDO blow_off, 0;
         MoveL place2_above, v400, z20, vacuum \WObj:=pallet;
         ! box 3
-        MoveJ pick3_above, v4000, z30, vacuum \WObj:=conveyor;
+        MoveJ pick3_above, v4000, fine, vacuum \WObj:=conveyor;
         WaitDI part_present, 1 \MaxTime:=10;
         MoveL pick3, v200, fine, vacuum \WObj:=conveyor;
         SetDO vacuum_on, 1;

@@ -1,0 +1,194 @@
+"""The KRL statements that set how the next moves run (speeds, approximation, tool, base) and
+the I/O statements; a mixin of the reader, which provides state, data, map, log, moves."""
+
+from __future__ import annotations
+
+import math
+
+from olp.cell.model import FLANGE, WORLD
+from olp.geometry import Pose
+from postprocessors.kuka_krl import syntax
+from postprocessors.kuka_krl.data import AggregateError, parse_aggregate
+
+ORIENTATIONS = {"#VAR": "slerp", "#CONSTANT": "constant", "#JOINT": "joint"}
+CP_ACCELERATION_MAX = 2.3  # m/s^2 for ACC 100 %, as the exporter's default setting
+
+
+class SettingStatements:
+    def _dat_act(self, which: str, name: str, where) -> None:
+        decl = self.data.get(name.upper())
+        if decl is None or not isinstance(decl[1], dict):
+            self.log.add("warning", "unknown-data", f"{which}={name}: {name} is not declared in the .dat", where)
+            return None
+        values = decl[1]
+        if which == "FDAT_ACT":
+            self.state.tool = self.map.tool_number(int(values.get("TOOL_NO", 0)), where)
+            self.state.base = self.map.frame_number(int(values.get("BASE_NO", 0)), where)
+        else:
+            setattr(self, "_pdat" if which == "PDAT_ACT" else "_ldat", values)
+        return None
+
+    def _bas(self, command: str, argument: str, where) -> None:
+        value = self._number(argument, where)
+        if value is None:
+            return None
+        st = self.state
+        if command in ("PTP_PARAMS", "VEL_PTP", "ACC_PTP"):
+            st.axes.clear()
+        if command == "PTP_PARAMS":
+            st.ptp_vel = value
+            pdat = getattr(self, "_pdat", {})
+            st.ptp_acc = float(pdat.get("ACC", 100.0))
+            if str(pdat.get("APO_MODE", "#CDIS")).upper() == "#CPTP":
+                st.cptp = float(pdat.get("APO_DIST", st.cptp))
+            else:
+                st.cdis = float(pdat.get("APO_DIST", st.cdis))
+        elif command == "CP_PARAMS":
+            st.cp_vel = value
+            ldat = getattr(self, "_ldat", {})
+            acc = float(ldat.get("ACC", 100.0))
+            st.cp_acc = None if acc >= 100.0 else acc / 100.0 * CP_ACCELERATION_MAX
+            st.cdis = float(ldat.get("APO_DIST", st.cdis))
+            st.ori = ORIENTATIONS.get(str(ldat.get("ORI_TYP", "#VAR")).upper(), "slerp")
+            st.circ_path = str(ldat.get("CIRC_TYP", "#BASE")).upper() == "#PATH"
+        elif command == "VEL_PTP":
+            st.ptp_vel = value
+        elif command == "ACC_PTP":
+            st.ptp_acc = value
+        elif command == "VEL_CP":
+            st.cp_vel = value
+        elif command == "ACC_CP":
+            st.cp_acc = None if value >= 100.0 else value / 100.0 * CP_ACCELERATION_MAX
+        elif command == "TOOL":
+            st.tool = self.map.tool_number(int(value), where)
+        elif command == "BASE":
+            st.base = self.map.frame_number(int(value), where)
+        else:
+            self.log.add("warning", "unmapped", f"BAS(#{command}) is not imported", where)
+        return None
+
+    def _axes_changed(self, which: str, where) -> None:
+        values = [v for (w, _), v in self.state.axes.items() if w == which]
+        if values:
+            setattr(self.state, "ptp_vel" if which == "VEL_AXIS" else "ptp_acc", min(values))
+
+    def _check_axes(self, where) -> None:
+        for which in ("VEL_AXIS", "ACC_AXIS"):
+            if len({v for (w, _), v in self.state.axes.items() if w == which}) > 1:
+                self.log.add("warning", "approximated", f"${which} differs between axes; the slowest is used",
+                             where, once=which)
+
+    def _system(self, name: str, text: str, where) -> None:
+        value = self._number(text, where)
+        if value is None:
+            return None
+        st = self.state
+        if name == "VEL.CP":
+            st.cp_vel = value
+        elif name == "ACC.CP":
+            st.cp_acc = None if math.isclose(value, CP_ACCELERATION_MAX) else value
+        elif name == "APO.CDIS":
+            st.cdis = value
+        elif name == "APO.CPTP":
+            st.cptp = value
+        else:
+            self.log.add("info", "unmapped", f"${name} is not imported (C_VEL/C_ORI become distance zones)", where,
+                         once=name)
+        return None
+
+    def _frame_assignment(self, which: str, value: str, where) -> None:
+        upper = value.upper().replace(" ", "")
+        m = syntax.DATA_INDEX.fullmatch(upper)
+        if upper == "$NULLFRAME":
+            name = FLANGE if which == "TOOL" else WORLD
+        elif m:
+            number = int(m.group(2))
+            name = self.map.tool_number(number, where) if which == "TOOL" else self.map.frame_number(number, where)
+        elif value.startswith("{"):
+            name = self._match_frame(which, value, where)
+        else:
+            self.log.add("warning", "unmapped", f"${which} = {value[:40]} is not imported", where)
+            return None
+        if name is not None:
+            if which == "TOOL":
+                self.state.tool = name
+            else:
+                self.state.base = name
+        return None
+
+    def _match_frame(self, which: str, text: str, where) -> str | None:
+        try:
+            values = parse_aggregate(text)
+            pose = Pose.from_kuka_abc(*(float(values.get(k, 0.0)) for k in "XYZABC"))
+        except (AggregateError, TypeError, ValueError) as err:
+            self.log.add("warning", "syntax", str(err), where)
+            return None
+        if self.cell is not None:
+            if which == "TOOL":
+                candidates = [(t.name, t.tcp) for t in self.cell.tools]
+            else:
+                candidates = [(f.name, self.cell.frame_pose(f.name)) for f in self.cell.frames] + [(WORLD, Pose())]
+            for name, known in candidates:
+                dp, da = known.distance(pose)
+                if dp < 1e-5 and da < 1e-5:
+                    return name
+        self.log.add("warning", "unknown", f"${which} frame {text[:50]} matches no {which.lower()} of the cell; "
+                     f"kept as {'tool0' if which == 'TOOL' else 'world'}", where)
+        return FLANGE if which == "TOOL" else WORLD
+
+    # -- logic ------------------------------------------------------------------------------
+
+    def _output(self, number, name, value: bool, where) -> None:
+        if number is not None:
+            signal = self.map.signal_number("out", int(number), where)
+        else:
+            decl = self.data.get(name.upper())
+            if decl is None or decl[0] != "SIGNAL" or decl[1][0] != "out":
+                self.log.add("warning", "unmapped", f"{name} = ... is not imported (not an output signal)", where)
+                return None
+            signal = self.map.signal_number("out", decl[1][1], where)
+        self.moves.append(("set", dict(signal=signal, value=value), [], where))
+        return None
+
+    def _pulse(self, number: int, value: bool, duration: str, where) -> None:
+        seconds = self._number(duration, where)
+        if seconds is None:
+            return None
+        signal = self.map.signal_number("out", number, where)
+        self.log.add("info", "approximated", "PULSE is imported as OUT, WAIT, OUT (PULSE does not stop the "
+                     "program)", where, once="pulse")
+        self.moves.append(("set", dict(signal=signal, value=value), [], where))
+        self.moves.append(("wait", dict(seconds=seconds), [], where))
+        self.moves.append(("set", dict(signal=signal, value=not value), [], where))
+        return None
+
+    def _wait_for(self, condition: str, where):
+        text = condition.strip()
+        timeout = None
+        parts = syntax.OR.split(syntax.unwrap(text))
+        if len(parts) == 2:
+            m = syntax.TIMER.match(parts[1].strip())
+            if m:
+                timeout = float(m.group(3)) / 1000.0
+                text = parts[0]
+        text = syntax.unwrap(text.strip())
+        negate = False
+        m = syntax.NOT.match(text)
+        if m:
+            negate, text = True, syntax.unwrap(m.group(1).strip())
+        m = syntax.IN.match(text)
+        if m:
+            number, value = int(m.group(2)), not (m.group(1) or (m.group(3) or "").upper() == "FALSE")
+            signal = self.map.signal_number("in", number, where)
+        else:
+            m = syntax.SIGNAL_TEST.match(text)
+            decl = self.data.get(m.group(1).upper()) if m else None
+            if decl is None or decl[0] != "SIGNAL" or decl[1][0] != "in":
+                self.log.add("warning", "unmapped", f"WAIT FOR {condition[:50]} is not imported", where)
+                return None
+            value = (m.group(2) or "TRUE").upper() == "TRUE"
+            signal = self.map.signal_number("in", decl[1][1], where)
+        if negate:
+            value = not value
+        self.moves.append(("waitin", dict(signal=signal, value=value, timeout=timeout), [], where))
+        return "timeout" if timeout is not None else None

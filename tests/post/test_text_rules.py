@@ -1,0 +1,95 @@
+"""Numbers, names and templates: the small rules every controller file depends on."""
+
+from __future__ import annotations
+
+import locale
+import math
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from olp.post.names import NameRules, NameTable
+from olp.post.numbers import NonFiniteNumber, fixed, significant
+from olp.post.templates import TemplateError, Templates
+from postprocessors.abb_rapid.language import RULES as RAPID
+from postprocessors.kuka_krl.language import RULES as KRL
+
+
+def test_fixed_point_text():
+    assert fixed(500, 3, 1) == "500.0"
+    assert fixed(-150.42, 3, 1) == "-150.42"
+    assert fixed(0.15, 5) == "0.15"
+    assert fixed(-0.0001, 3) == "0" and fixed(-0.0, 3, 1) == "0.0"
+    assert fixed(12.5, 0) == "12" and fixed(1e-9, 3) == "0"
+    assert significant(100) == "100.000" and significant(2) == "2.00000" and significant(0.15) == "0.150000"
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_nan_and_inf_are_never_written(bad):
+    with pytest.raises(NonFiniteNumber):
+        fixed(bad, 3)
+    with pytest.raises(NonFiniteNumber):
+        significant(bad)
+
+
+@given(st.floats(-1e6, 1e6, allow_nan=False), st.integers(0, 9))
+def test_fixed_reads_back_to_the_rounded_value(value, decimals):
+    text = fixed(value, decimals)
+    assert "e" not in text and "," not in text
+    assert abs(float(text) - value) <= 0.5 * 10.0**-decimals * (1 + 1e-9) + 1e-9 * abs(value)
+
+
+def test_numbers_ignore_the_locale():
+    for name in ("de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8"):
+        try:
+            old = locale.setlocale(locale.LC_ALL, name)
+        except locale.Error:
+            continue
+        try:
+            assert fixed(1234.5, 2) == "1234.5" and significant(0.5) == "0.500000"
+        finally:
+            locale.setlocale(locale.LC_ALL, "C")
+        return
+    pytest.skip("no decimal-comma locale installed")
+
+
+def test_names_respect_each_languages_length_and_reserved_words():
+    krl, rapid = NameTable(KRL), NameTable(RAPID)
+    long = "a_very_long_point_name_for_the_second_seam"
+    assert krl.name(long, "point", ("X", "F")) == long[:23]  # X + 23 = 24 characters
+    assert rapid.name(long, "point") == long[:32]
+    assert krl.name("END", "point") == "END_1" and krl.name("home", "point", ("X", "F")) == "home_1"  # XHOME
+    assert rapid.name("MoveL", "point") == "MoveL_1" and rapid.name("z10", "point") == "z10_1"
+    assert rapid.name("_hidden", "point") == "p_hidden" and krl.name("1st", "point") == "P1st"
+
+
+def test_names_are_unique_case_insensitively_and_stable():
+    table = NameTable(NameRules(8))
+    first = table.name("Pallet_position_1", "point")
+    second = table.name("pallet_position_2", "point")
+    assert first == "Pallet_p" and second == "pallet_1" and table.name("Pallet_position_1", "point") == first
+    assert table.name("PALLET_P", "point") == "PALLET_2"
+    assert [r[2] for r in table.renamed()] == ["Pallet_p", "pallet_1", "PALLET_2"]
+
+
+@given(st.lists(st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,40}", fullmatch=True), max_size=30))
+def test_any_names_become_valid_unique_identifiers(names):
+    for rules in (KRL, RAPID):
+        table = NameTable(rules)
+        given_names = [table.name(n, "point") for n in names]
+        distinct = {n for n in names}
+        written = {table.name(n, "point").upper() for n in distinct}
+        assert len(written) == len(distinct)
+        for name in given_names:
+            assert len(name) <= rules.max_length and name.upper() not in rules.reserved
+            assert name[0].isalpha() or (name[0] == "_" and not rules.first_letter)
+
+
+def test_templates_render_and_explain_mistakes():
+    templates = Templates({"move": "LIN @target@approx"}, {"move": "LIN @target ; @@ olp"})
+    assert templates.render("move", target="P1", approx="") == "LIN P1 ; @ olp"
+    with pytest.raises(TemplateError, match="no template 'nope'"):
+        Templates({"move": ""}, {"nope": ""})
+    with pytest.raises(TemplateError, match=r"uses @\{speed\}.*its fields are: approx, target"):
+        Templates({"move": "LIN @speed"}).render("move", target="P1", approx="")
