@@ -5,6 +5,8 @@ LINs, CIRCs and a few SPLINEs around a comfortable working configuration, about 
 ending in a zone (blended), speeds a programmer would use. Each move is first checked alone so
 the program is plannable; then the whole program is planned and timed (best of `--repeat` runs).
 Goal: planning at least 100x faster than the program runs (ratio = program duration / planning time).
+Both the wall-clock and the process CPU time are printed (best run each); on a busy machine the
+CPU time is the fairer figure, and the ratio uses it.
 
     python bench/motion.py [--robot NAME] [--moves 200] [--repeat 3]
 """
@@ -74,15 +76,15 @@ def bench(name: str, n_moves: int, repeat: int) -> dict:
     robot = load_robot(name)
     start, moves = mixed_program(robot, n_moves)
     plan_instructions(robot, moves[:5], start=start)  # warm caches and imports
-    best, traj = np.inf, None
+    wall, cpu, traj = np.inf, np.inf, None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         traj = plan_instructions(robot, moves, start=start)
-        best = min(best, time.perf_counter() - t0)
+        wall, cpu = min(wall, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
     kinds = {k: sum(type(m).__name__ == k for m in moves) for k in ("Ptp", "Lin", "Circ", "Spline")}
     blended = sum(1 for m in moves if m.zone or getattr(m, "zone_fraction", None))
     return dict(robot=name, moves=len(moves), kinds=kinds, blended=blended, duration=traj.duration,
-                plan=best, ratio=traj.duration / best, samples=len(traj.t), warnings=len(traj.warnings))
+                wall=wall, plan=cpu, ratio=traj.duration / cpu, samples=len(traj.t), warnings=len(traj.warnings))
 
 
 def main() -> None:
@@ -92,16 +94,17 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     names = args.robot or [n for n in robot_names() if n in WORKING] + [n for n in robot_names() if n not in WORKING]
-    print(f"{'robot':22} {'moves':>5} {'P/L/C/S':>13} {'blend':>5} {'program s':>10} {'plan s':>7} "
+    print(f"{'robot':22} {'moves':>5} {'P/L/C/S':>13} {'blend':>5} {'program s':>10} {'wall s':>7} {'cpu s':>7} "
           f"{'ms/move':>7} {'x real time':>11} {'samples':>8}")
     for name in names:
         r = bench(name, args.moves, args.repeat)
         k = r["kinds"]
         mix = f"{k['Ptp']}/{k['Lin']}/{k['Circ']}/{k['Spline']}"
         verdict = "ok" if r["ratio"] >= 100 else "BELOW GOAL"
-        print(f"{r['robot']:22} {r['moves']:5d} {mix:>13} {r['blended']:5d} {r['duration']:10.1f} {r['plan']:7.2f} "
+        print(f"{r['robot']:22} {r['moves']:5d} {mix:>13} {r['blended']:5d} {r['duration']:10.1f} "
+              f"{r['wall']:7.2f} {r['plan']:7.2f} "
               f"{1000 * r['plan'] / r['moves']:7.1f} {r['ratio']:10.0f}x {r['samples']:8d}  {verdict}")
-    print("goal: planning >= 100x faster than real time (program duration / planning time)")
+    print("goal: planning >= 100x faster than real time (program duration / planning CPU time)")
 
 
 if __name__ == "__main__":

@@ -23,10 +23,11 @@ from olp.motion.errors import (
 )
 from olp.motion.options import MotionOptions
 from olp.motion.planner import TargetResolver, plan, plan_instructions
-from olp.motion.trajectory import Event, Segment, Trajectory
 from olp.motion.tracking import PathChecks
+from olp.motion.trajectory import Blend, Event, Segment, Trajectory
 
 __all__ = [
+    "Blend",
     "CircleError",
     "CircleTooSmall",
     "CollinearCircle",

@@ -12,11 +12,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import PPoly
 
-from olp.geometry import quat_slerp, quat_to_matrix, matrix_to_quat
+from olp.geometry import matrix_to_quat, quat_slerp, quat_to_matrix
 from olp.geometry.rotations import axis_angle_to_matrix
+from olp.motion.curves import joined_spline
 from olp.motion.errors import ConfigurationChange, MotionWarning, NoIkSolution, ZeroLengthMove
+from olp.motion.kinematics import flange_poses, tcp_jacobian
 from olp.motion.options import MotionOptions
 from olp.motion.tracking import follow_path
 
@@ -28,12 +30,14 @@ ZERO_LENGTH = 1e-7  # m or rad: less than this is no motion
 @dataclass(frozen=True)
 class ResolvedTarget:
     """A target as the planner resolved it: TCP pose (4x4) in the robot base frame; `joints` when
-    the target gave axis values; `branch` and `hint` (taught joints) when it gave them."""
+    the target gave axis values; `branch`, vendor `flags` (KUKA S/T, ABB confdata) and `hint`
+    (taught joints) when it gave them."""
 
     tcp: np.ndarray
     joints: np.ndarray | None = None
     branch: object = None
     hint: np.ndarray | None = None
+    flags: object = None
 
 
 @dataclass(frozen=True)
@@ -73,7 +77,7 @@ class MovePath:
     limits: MoveLimits
     geometry: object = None
     warnings: list = field(default_factory=list)
-    _spline: CubicSpline | None = field(default=None, repr=False)
+    _spline: PPoly | None = field(default=None, repr=False)
 
     @property
     def q_end(self) -> np.ndarray:
@@ -94,28 +98,47 @@ class MovePath:
         if self.kind == "joint":
             return self.q[0] + u[..., None] * (self.q[-1] - self.q[0])
         if self._spline is None:
-            self._spline = CubicSpline(self.u, self.q, axis=0)
+            self._spline = joined_spline(self.u, self.q, {})
         return self._spline(u)
 
-    def tangent_at(self, u: float) -> np.ndarray:
-        """Unit direction of the joint path at u (the slope over joint-space arc length)."""
+    def tangent_at(self, u: float, robot) -> np.ndarray:
+        """Unit direction of the joint path at u (the slope over joint-space arc length).
+
+        Exact for Cartesian moves: dq/du solves J(q) dq/du = dX/du, the path's own rate of
+        position and rotation (a slope read off the samples would bend the ends of the timed path).
+        """
         if self.kind == "joint":
             d = self.q[-1] - self.q[0]
         else:
-            self.q_at(u)
-            d = self._spline(u, 1)
+            d = self._joint_rate(float(u), robot)
         return d / np.linalg.norm(d)
+
+    def _joint_rate(self, u: float, robot) -> np.ndarray:
+        q = self.q_at(np.array([u]))
+        _, jac = tcp_jacobian(robot.chain, q, self.tool)
+        jac = jac[0]
+        h = 1e-6
+        lo, hi = max(u - h, 0.0), min(u + h, 1.0)
+        ends = self.geometry.matrices(np.array([lo, hi]))
+        dp = (ends[1, :3, 3] - ends[0, :3, 3]) / (hi - lo)
+        if self.geometry.mode == "joint":  # wrist axes linear in u, the arm follows the position
+            dw = self.q[-1, 3:] - self.q[0, 3:]
+            dq_arm = np.linalg.lstsq(jac[:3, :3], dp - jac[:3, 3:] @ dw, rcond=None)[0]
+            return np.concatenate([dq_arm, dw])
+        rel = ends[1, :3, :3] @ ends[0, :3, :3].T
+        w = 0.5 * np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]]) / (hi - lo)
+        return np.linalg.lstsq(jac, np.concatenate([dp, w]), rcond=None)[0]
 
     def position_at(self, u, robot) -> np.ndarray:
         """TCP positions (N, 3) at fractions u: the exact path for Cartesian moves."""
         if self.kind == "cartesian":
             return self.geometry.positions(u)
-        return (robot.fk_batch(np.atleast_2d(self.q_at(u))) @ self.tool)[:, :3, 3]
+        return (flange_poses(robot.chain, self.q_at(u)) @ self.tool)[:, :3, 3]
 
     def tcp_at(self, u, robot) -> np.ndarray:
         if self.blends_in_space:
             return self.geometry.matrices(u)
-        return robot.fk_batch(np.atleast_2d(self.q_at(u))) @ self.tool
+        return flange_poses(robot.chain, self.q_at(u)) @ self.tool
 
 
 class CartesianPath:
@@ -219,7 +242,7 @@ class MoveGenerator:
             if np.max(np.abs(q[-1] - q_end)) > 1e-6:
                 raise ConfigurationChange("with joint-interpolated orientation the arm arrives in another "
                                           "configuration", fraction=1.0, hint="use slerp orientation or PTP")
-            tcp = self.robot.fk_batch(q) @ request.tool
+            tcp = flange_poses(self.robot.chain, q) @ request.tool
         return MovePath(request.index, request.instruction, "cartesian", u, q, tcp, request.tool,
                         self.limits(request), path, self.check_configuration(request, q[-1]))
 
@@ -231,8 +254,10 @@ class MoveGenerator:
             return []  # a CIRC with a circle angle does not end at its target
         want = target.branch if target.branch is not None else (
             self.robot.branch(target.joints) if target.joints is not None else None)
+        if want is None:
+            return []
         got = self.robot.branch(q_end)
-        if want is None or got == want:
+        if got == want:
             return []
         message = (f"the target was taught in configuration {want.shoulder}/{want.elbow}/{want.wrist}; the move "
                    f"keeps {got.shoulder}/{got.elbow}/{got.wrist} and arrives there (use PTP to change it)")
@@ -243,7 +268,9 @@ class MoveGenerator:
         """Joints at the end pose on the start's configuration (for joint-interpolated orientation)."""
         robot = self.robot
         flange = tcp_end @ np.linalg.inv(request.tool)
-        result = robot.ik(flange, near=request.q_start, branch=robot.branch(request.q_start))
+        # closed-form arms: the start's branch; numeric IK walks from the start to the nearest one
+        branch = robot.branch(request.q_start) if robot.opw is not None else None
+        result = robot.ik(flange, near=request.q_start, branch=branch)
         if not result:
             raise NoIkSolution(f"the end pose cannot be reached in the start configuration ({result.reason})",
                                fraction=1.0)

@@ -26,6 +26,7 @@ import numpy as np
 from olp.geometry import matrix_to_quat, quat_slerp, quat_to_matrix
 from olp.motion.base import MoveLimits, MovePath
 from olp.motion.errors import MotionError, MotionWarning
+from olp.motion.kinematics import flange_poses
 from olp.motion.tracking import follow_path
 
 MIN_ZONE = 1e-5  # m: smaller zones blend nothing
@@ -170,17 +171,17 @@ def blend(robot, a: MovePath, b: MovePath, corner: Corner, options, warnings: li
 def _blend_piece(robot, a: MovePath, b: MovePath, c: Corner, options) -> Piece:
     span_a = (1.0 - c.u_a) * (a.tcp.shape[0] - 1)
     span_b = c.u_b * (b.tcp.shape[0] - 1)
-    turn = np.degrees(np.arccos(np.clip(a.tangent_at(c.u_a) @ b.tangent_at(c.u_b), -1.0, 1.0)))
+    tangents = (a.tangent_at(c.u_a, robot), b.tangent_at(c.u_b, robot))  # w' = 0: leaves and joins tangentially
+    turn = np.degrees(np.arccos(np.clip(tangents[0] @ tangents[1], -1.0, 1.0)))
     m = int(max(16, 2 * np.ceil(span_a + span_b) + 1, np.ceil(turn) + 1))  # a sample per degree of turn
     sigma = np.linspace(0.0, 1.0, m)
     w = smoothstep(sigma)
     ua, ub = c.u_a + sigma * (1.0 - c.u_a), sigma * c.u_b
     limits = merged_limits(a.limits, b.limits)
     cartesian = a.kind == "cartesian" or b.kind == "cartesian"
-    tangents = (a.tangent_at(c.u_a), b.tangent_at(c.u_b))  # w' = 0: the blend leaves and joins tangentially
     if not c.in_space:
         q = (1 - w)[:, None] * a.q_at(ua) + w[:, None] * b.q_at(ub)
-        return Piece(b.index, q, robot.fk_batch(q) @ a.tool, limits, cartesian, True, tangents, a.tool)
+        return Piece(b.index, q, flange_poses(robot.chain, q) @ a.tool, limits, cartesian, True, tangents, a.tool)
     ta, tb = a.geometry.matrices(ua), b.geometry.matrices(ub)
     tcp = np.zeros_like(ta)
     tcp[:, :3, 3] = (1 - w)[:, None] * ta[:, :3, 3] + w[:, None] * tb[:, :3, 3]
@@ -203,7 +204,7 @@ def trimmed(move: MovePath, u_in: float, u_out: float, robot) -> Piece | None:
     keep[-1] |= u_out == 1.0
     if not keep.any():
         return None
-    ends = (move.tangent_at(0.0) if u_in == 0.0 else None, move.tangent_at(1.0) if u_out == 1.0 else None)
+    ends = (move.tangent_at(0.0, robot) if u_in == 0.0 else None, move.tangent_at(1.0, robot) if u_out == 1.0 else None)
     return Piece(move.index, move.q[keep], move.tcp[keep], move.limits, move.kind == "cartesian", False, ends,
                  move.tool)
 

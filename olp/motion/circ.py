@@ -22,7 +22,8 @@ MIN_RADIUS = 1e-3  # m
 class ArcPath(CartesianPath):
     """p(u) = centre + r (cos(u sweep) e_u + sin(u sweep) e_v); sweep < 0 runs backwards."""
 
-    def __init__(self, start: np.ndarray, via, end: np.ndarray, mode: str = "slerp", angle: float | None = None) -> None:
+    def __init__(self, start: np.ndarray, via, end: np.ndarray, mode: str = "slerp",
+                 angle: float | None = None) -> None:
         self.mode = mode
         self.circle = circle_through_points(start[:3, 3], via, end[:3, 3])
         self.sweep = self.circle.sweep if angle is None else float(angle)

@@ -9,7 +9,8 @@ from __future__ import annotations
 from math import comb
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
+from scipy.linalg import solve_banded
 
 
 def hermite_coefficients(p_start, p_target, v_start, v_target, t_e: float):
@@ -121,3 +122,52 @@ def arc_length_table(curve, per_segment: int = 64) -> tuple[np.ndarray, np.ndarr
     pts = curve(t)
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
     return t, s
+
+
+def joined_spline(x, y, slopes: dict[int, np.ndarray]) -> PPoly:
+    """Cubic spline through (x, y) (y: (N, d)), C2 except at the knots whose slope is given.
+
+    Knots in `slopes` are clamped to that slope (the spline is C1 there); between them it is the
+    C2 spline, and where no slope is given at an end it is estimated from three samples. One
+    tridiagonal solve for all pieces and dimensions (Hermite form: the unknowns are the slopes).
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    n = len(x)
+    h = np.diff(x)
+    delta = np.diff(y, axis=0) / h[:, None]
+    fixed = dict(slopes)
+    for j in (0, n - 1):
+        if j not in fixed:
+            fixed[j] = _end_slope(x, y, j)
+    ab = np.zeros((3, n))  # banded: upper, diagonal, lower
+    rhs = np.zeros_like(y)
+    inner = np.arange(1, n - 1)
+    ab[1, inner] = 2.0 * (h[:-1] + h[1:])
+    ab[0, inner + 1] = h[:-1]  # coefficient of m_{i+1} in row i
+    ab[2, inner - 1] = h[1:]  # coefficient of m_{i-1} in row i
+    rhs[inner] = 3.0 * (h[1:, None] * delta[:-1] + h[:-1, None] * delta[1:])
+    for j, m in fixed.items():  # a given slope: the row becomes m_j = slope
+        ab[1, j] = 1.0
+        if j + 1 < n:
+            ab[0, j + 1] = 0.0
+        if j - 1 >= 0:
+            ab[2, j - 1] = 0.0
+        rhs[j] = m
+    m = solve_banded((1, 1), ab, rhs) if n > 2 else np.array([fixed[0], fixed[n - 1]])
+    c = np.empty((4, n - 1, y.shape[1]))
+    hh = h[:, None]
+    c[0] = (m[:-1] + m[1:] - 2.0 * delta) / hh**2
+    c[1] = (3.0 * delta - 2.0 * m[:-1] - m[1:]) / hh
+    c[2] = m[:-1]
+    c[3] = y[:-1]
+    return PPoly(c, x)
+
+
+def _end_slope(x, y, j: int) -> np.ndarray:
+    """Slope at an end sample from it and its two neighbours (second order, uneven spacing)."""
+    if len(x) == 2:
+        return (y[1] - y[0]) / (x[1] - x[0])
+    k = (0, 1, 2) if j == 0 else (j, j - 1, j - 2)
+    h1, h2 = x[k[1]] - x[k[0]], x[k[2]] - x[k[1]]
+    return (-(2 * h1 + h2) / (h1 * (h1 + h2)) * y[k[0]] + (h1 + h2) / (h1 * h2) * y[k[1]]
+            - h1 / (h2 * (h1 + h2)) * y[k[2]])

@@ -63,6 +63,11 @@ def joint_frames(chain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return origins, axes, flange
 
 
+def flange_poses(chain, q: np.ndarray) -> np.ndarray:
+    """Flange poses (N, 4, 4) for joints (N, n); the same as Robot.fk_batch, faster for paths."""
+    return joint_frames(chain, np.atleast_2d(q))[2]
+
+
 def _cross(a, b):
     return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
                      a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],

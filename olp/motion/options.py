@@ -25,7 +25,7 @@ class MotionOptions:
     dt: float = 0.004
     ptp_profile: str = "trapezoid"
     ptp_sync: str = "full"
-    position_step: float = 0.004
+    position_step: float = 0.006
     angle_step: float = math.radians(1.0)
     joint_step: float = math.radians(1.0)
     path_acceleration: float = 2.0

@@ -3,8 +3,7 @@
     traj = plan(program, cell)                       # the cell gives robot, tools and frames
     traj = plan_instructions(robot, [Ptp(...), Lin(...)], start=q0)   # no cell: pendant, tests
 
-Poses: a CartesianTarget is the TCP in its frame; in world that is frame @ pose, in the robot
-base base^-1 @ frame @ pose, and the flange IK solves is that @ tcp^-1. Moves that end in a zone
+Targets are resolved by `olp.motion.resolve` (frames, tools, robot base). Moves that end in a zone
 are chained with the next move (unless a WAIT or WAIT FOR stops the advance run, or the tool
 changes); a chain is timed as one path. Outputs, gripper actions and comments become events at
 the time the motion before them ends (or enters its zone); WAIT FOR takes no time in simulation.
@@ -17,8 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from olp.geometry import Pose
-from olp.motion.base import MoveRequest, ResolvedTarget
+from olp.motion.base import MoveRequest
 from olp.motion.blending import chain_pieces, wants_blend
 from olp.motion.circ import CircGenerator
 from olp.motion.errors import MotionError, MotionWarning, ZeroLengthMove, instruction_label
@@ -26,61 +24,16 @@ from olp.motion.kinematics import tcp_jacobian
 from olp.motion.lin import LinGenerator
 from olp.motion.options import MotionOptions
 from olp.motion.ptp import PtpGenerator
+from olp.motion.resolve import TargetResolver
 from olp.motion.spline import SplineGenerator
 from olp.motion.timing import sample_times, time_chain, time_ptp
-from olp.motion.trajectory import Event, Segment, Trajectory
+from olp.motion.trajectory import Blend, Event, Segment, Trajectory
 from olp.program.instructions import (
     Circ, Comment, Gripper, Lin, Ptp, SetOutput, Spline, Wait, WaitInput, keyword, targets_of,
 )
-from olp.program.targets import CartesianTarget, JointTarget, PointRef
 
 GENERATORS = {Ptp: PtpGenerator, Lin: LinGenerator, Circ: CircGenerator, Spline: SplineGenerator}
 EVENT_KINDS = {SetOutput: "output", WaitInput: "input", Gripper: "gripper", Comment: "comment"}
-FLANGE = "tool0"
-WORLD = "world"
-
-
-class TargetResolver:
-    """Turns targets into TCP poses in the robot base frame. Without a cell: frames and tools are
-    given as dicts of Poses (tool: TCP in the flange frame; frame: in world), `base` is the
-    robot's base in world (default identity, so world = robot base)."""
-
-    def __init__(self, robot, points=None, tools=None, frames=None, base: Pose = Pose()) -> None:
-        self.robot = robot
-        self.points = dict(points or {})
-        self.tools = {FLANGE: Pose(), **(tools or {})}
-        self.frames = {WORLD: Pose(), **(frames or {})}
-        self.base = base
-        self._base_inv = base.inv().matrix
-
-    @classmethod
-    def from_cell(cls, robot, program, cell, placement) -> TargetResolver:
-        tools = {t.name: t.tcp for t in cell.tools}
-        frames = {f.name: cell.frame_pose(f.name) for f in cell.frames}
-        return cls(robot, program.points, tools, frames, placement.base)
-
-    def tool(self, name: str) -> np.ndarray:
-        if name not in self.tools:
-            raise KeyError(f"unknown tool {name!r} (known: {', '.join(self.tools)})")
-        return self.tools[name].matrix
-
-    def resolve(self, target, tool: np.ndarray) -> ResolvedTarget:
-        if isinstance(target, PointRef):
-            if target.name not in self.points:
-                raise KeyError(f"unknown point {target.name!r}")
-            target = self.points[target.name]
-        if isinstance(target, JointTarget):
-            q = np.asarray(target.joints, dtype=float)
-            if q.shape != (self.robot.dof,):
-                raise ValueError(f"joint target has {len(q)} values, the robot has {self.robot.dof} axes")
-            return ResolvedTarget(self.robot.fk_matrix(q) @ tool, joints=q)
-        if isinstance(target, CartesianTarget):
-            if target.frame not in self.frames:
-                raise KeyError(f"unknown frame {target.frame!r} (known: {', '.join(self.frames)})")
-            tcp = self._base_inv @ self.frames[target.frame].matrix @ target.pose.matrix
-            hint = None if target.joints_hint is None else np.asarray(target.joints_hint, dtype=float)
-            return ResolvedTarget(tcp, branch=target.branch, hint=hint)
-        raise TypeError(f"cannot resolve a target of type {type(target).__name__}")
 
 
 def plan(program, cell=None, robot=None, override: float = 1.0, start=None,
@@ -124,6 +77,7 @@ class _Planner:
         self.time = 0.0
         self.segments: dict[int, tuple[float, float]] = {}
         self.events: list[Event] = []
+        self.blends: list[Blend] = []
         self.warnings: list[MotionWarning] = []
         self.chain = []  # MovePaths waiting to be timed together
         self.pending = []  # (instruction index, move index it follows) for events inside a chain
@@ -132,8 +86,7 @@ class _Planner:
     # -- the instruction loop ------------------------------------------------------------------
 
     def run(self, q) -> Trajectory:
-        self.q, self.tool = q, np.eye(4)
-        self.last_move = None
+        self.q = q
         for i, ins in enumerate(self.instructions):
             if type(ins) in GENERATORS:
                 self._move(i, ins)
@@ -171,7 +124,8 @@ class _Planner:
         try:
             path = generator.plan(MoveRequest(ins, i, self.q, tool, targets))
         except ZeroLengthMove as error:
-            self._warn("zero_length_move", f"{instruction_label(ins, i)}: {error.message}; it takes no time", i)
+            if not isinstance(ins, Ptp):  # PTP HOME where the robot already is: routine, no warning
+                self._warn("zero_length_move", f"{instruction_label(ins, i)}: {error.message}; it takes no time", i)
             if self.chain:
                 self.pending.append((i, self.chain[-1].index))
             else:
@@ -216,6 +170,7 @@ class _Planner:
             self.parts.append((self.time, timed.t, timed.q, timed.qd, timed.qdd, timed.owner))
             for index, (t0, t1) in timed.segments.items():
                 self.segments[index] = (self.time + t0, self.time + t1)
+            self.blends += [Blend(i, self.time + t0, self.time + t1) for i, t0, t1 in timed.blends]
             self.warnings.extend(timed.warnings)
             self.time += timed.duration
         for i, after in self.pending:
@@ -256,7 +211,7 @@ class _Planner:
         if not self.parts:
             self._still(-1, 0.0)
         ts, qs, qds, qdds, owners = [], [], [], [], []
-        for k, (offset, t, q, qd, qdd, owner) in enumerate(self.parts):
+        for offset, t, q, qd, qdd, owner in self.parts:
             skip = 1 if ts and len(t) > 1 else 0  # the first sample repeats the last one
             if ts and len(t) == 1:
                 continue
@@ -274,7 +229,7 @@ class _Planner:
                     for i, (t0, t1) in sorted(self.segments.items()) if i >= 0]
         return Trajectory(t, q, qd, np.vstack(qdds), tcp, owner, segments,
                           sorted(self.events, key=lambda e: (e.time, e.instruction)), warnings, velocity,
-                          tuple(robot.joint_names), self.resolver.base, robot.name)
+                          self.blends, tuple(robot.joint_names), self.resolver.base, robot.name)
 
     def _placed(self, warning: MotionWarning) -> MotionWarning:
         """The warning with the time and source line of its instruction filled in."""
@@ -288,15 +243,18 @@ class _Planner:
     def _tcp(self, q, qd, owner) -> tuple[np.ndarray, np.ndarray]:
         """TCP poses and velocities in world; each sample with the tool of its move (waits and
         events keep the tool of the move before)."""
-        table, current = {-1: np.eye(4)}, np.eye(4)
+        tool_of, current = {-1: np.eye(4)}, np.eye(4)
         for i in range(len(self.instructions)):
             current = self.tools.get(i, current)
-            table[i] = current
+            tool_of[i] = current
         base = self.resolver.base.matrix
         tcp, velocity = np.empty((len(q), 4, 4)), np.empty((len(q), 3))
+        groups: dict[bytes, list[int]] = {}
         for i in np.unique(owner):
-            sel = owner == i
-            poses, jac = tcp_jacobian(self.robot.chain, q[sel], table[int(i)])
+            groups.setdefault(tool_of[int(i)].tobytes(), []).append(int(i))
+        for indices in groups.values():
+            sel = np.isin(owner, indices)
+            poses, jac = tcp_jacobian(self.robot.chain, q[sel], tool_of[indices[0]])
             tcp[sel] = base @ poses
             velocity[sel] = np.einsum("nij,nj->ni", jac[:, :3], qd[sel]) @ base[:3, :3].T
         return tcp, velocity

@@ -1,9 +1,10 @@
 """PTP: a straight line in joint space to the target's joints (lecture 10.2).
 
-A Cartesian target picks its IK solution by the target's branch, else by the branch of the
-joints it was taught at (nearest to them, which also fixes the turns of axes beyond 360 deg),
-else the solution nearest to the start. Timing of a PTP that stops uses the profiles
-(`olp.motion.profiles`); a blended PTP is timed with its neighbours along the joint path.
+A Cartesian target picks its IK solution by the target's branch (and vendor flags such as KUKA
+S/T, which also fix the turns), else by the branch of the joints it was taught at (nearest to
+them, which also fixes the turns of axes beyond 360 deg), else the solution nearest to the start.
+Timing of a PTP that stops uses the profiles (`olp.motion.profiles`); a blended PTP is timed with
+its neighbours along the joint path.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import numpy as np
 
 from olp.motion.base import MIN_SAMPLES, MoveGenerator, MoveLimits, MovePath, MoveRequest, ResolvedTarget
 from olp.motion.errors import JointLimitViolated, NoIkSolution, ZeroLengthMove
+from olp.motion.kinematics import flange_poses
 
 
 def target_joints(robot, target: ResolvedTarget, tool: np.ndarray, q_start: np.ndarray) -> np.ndarray:
@@ -35,9 +37,10 @@ def target_joints(robot, target: ResolvedTarget, tool: np.ndarray, q_start: np.n
         branch = robot.branch(hint)
     near = hint if hint is not None else q_start
     flange = target.tcp @ np.linalg.inv(tool)
-    result = robot.ik(flange, near=near, branch=branch)
+    result = robot.ik(flange, near=near, branch=branch, flags=target.flags)
     if not result:
         wanted = "" if branch is None else f" in configuration {branch.shoulder}/{branch.elbow}/{branch.wrist}"
+        wanted += "" if target.flags is None else f" with {target.flags}"
         raise NoIkSolution(f"the target cannot be reached{wanted}: {result.reason}", fraction=1.0,
                            hint="move the point into the workspace or allow another configuration")
     return result.best
@@ -75,6 +78,6 @@ class PtpGenerator(MoveGenerator):
         n = max(MIN_SAMPLES, math.ceil(line.span / self.options.joint_step) + 1)
         u = np.linspace(0.0, 1.0, n)
         q = line.joints(u)
-        tcp = self.robot.fk_batch(q) @ request.tool
+        tcp = flange_poses(self.robot.chain, q) @ request.tool
         return MovePath(request.index, request.instruction, "joint", u, q, tcp, request.tool,
                         self.limits(request), line)

@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from olp.geometry.rotations import matrix_to_rotvec
 from olp.motion.errors import (
     ConfigurationChange,
     JointLimitViolated,
@@ -27,8 +26,7 @@ from olp.motion.errors import (
 from olp.motion.kinematics import singularity_measures, tcp_jacobian
 
 NEWTON_TOL = 1e-10  # m and rad: the accuracy the closed form gives, so both routes agree
-NODE_STRIDE = 6  # samples between sequentially solved nodes (samples are a few mm apart)
-NODE_TOL = 1e-6
+NODE_STRIDE = 8  # samples between sequentially solved nodes (samples are a few mm apart)
 
 
 @dataclass(frozen=True)
@@ -114,24 +112,28 @@ def _describe(robot, q) -> str:
 # -- Newton -----------------------------------------------------------------------------------
 
 
-def _newton(chain, target, tool, q, wrist, iterations, tol=NEWTON_TOL):
-    """Damped Newton steps for all samples at once; returns q and which samples converged."""
+def _newton(chain, target, tool, q, wrist, iterations, tol=NEWTON_TOL, check_last=True):
+    """Damped Newton steps for all samples at once; returns q and which samples converged.
+
+    With check_last=False the last step is not evaluated again (ok then says nothing): for
+    seeds, which a later batch refines and checks anyway.
+    """
     q = q.copy()
     free = chain.dof if wrist is None else 3
     ok = np.zeros(len(q), dtype=bool)
-    for _ in range(iterations):
+    for k in range(iterations + (1 if check_last else 0)):
         if wrist is not None:
             q[:, 3:] = wrist
         tcp, jac = tcp_jacobian(chain, q, tool)
         err = target[:, :3, 3] - tcp[:, :3, 3]
         if wrist is None:
-            rot_err = matrix_to_rotvec(target[:, :3, :3] @ np.swapaxes(tcp[:, :3, :3], 1, 2))
-            err = np.concatenate([err, rot_err.reshape(-1, 3)], axis=1)
+            rot_err = _rotation_error(target[:, :3, :3] @ np.swapaxes(tcp[:, :3, :3], 1, 2))
+            err = np.concatenate([err, rot_err], axis=1)
             jac = jac[:, :, :free]
         else:
             jac = jac[:, :3, :free]
         ok = np.max(np.abs(err), axis=1) < tol
-        if ok.all():
+        if ok.all() or k == iterations:
             break
         m = err.shape[1]
         jjt = jac @ np.swapaxes(jac, 1, 2) + 1e-12 * np.eye(m)
@@ -139,7 +141,19 @@ def _newton(chain, target, tool, q, wrist, iterations, tol=NEWTON_TOL):
         norm = np.linalg.norm(step, axis=1, keepdims=True)
         step *= np.minimum(1.0, 0.5 / np.maximum(norm, 1e-300))
         q[~ok, :free] += step[~ok]
+    if wrist is not None:
+        q[:, 3:] = wrist
     return q, ok
+
+
+def _rotation_error(m: np.ndarray) -> np.ndarray:
+    """Rotation vectors of the matrices (N, 3, 3): the axis from the skew part, the angle from
+    atan2 (Newton's errors are small, so the skew part defines the axis well)."""
+    v = 0.5 * np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], axis=1)
+    sin = np.linalg.norm(v, axis=1)
+    angle = np.arctan2(sin, 0.5 * (np.trace(m, axis1=1, axis2=2) - 1.0))
+    scale = np.where(sin > 1e-12, angle / np.maximum(sin, 1e-300), 1.0)
+    return v * scale[:, None]
 
 
 def _follow_newton(robot, tcp, tool, q_start, wrist):
@@ -150,30 +164,22 @@ def _follow_newton(robot, tcp, tool, q_start, wrist):
     for k in nodes:
         guess = prev if before is None else prev + (prev - before)  # straight-line predictor
         w = None if wrist is None else wrist[k : k + 1]
-        # nodes only seed the batch below, so a rough solution will do
-        solved, ok = _newton(chain, tcp[k : k + 1], tool, guess[None].copy(), w, 4, NODE_TOL)
-        if not ok[0]:
-            solved, ok = _newton(chain, tcp[k : k + 1], tool, prev[None].copy(), w, 60, NODE_TOL)
-        if not ok[0]:
-            q = np.repeat(q_start[None], n, 0)
-            return q, [(k, 0, NoIkSolution("no inverse kinematics solution near the previous path point"))]
+        # nodes only seed the batch below (which checks every sample): two steps will do
+        solved, _ = _newton(chain, tcp[k : k + 1], tool, guess[None].copy(), w, 2, check_last=False)
         before, prev = prev, solved[0]
         q_nodes.append(prev)
     q_nodes = np.array(q_nodes)
     idx = np.arange(n)
     guess = np.column_stack([np.interp(idx, nodes, q_nodes[:, j]) for j in range(chain.dof)])
-    q, ok = _newton(chain, tcp, tool, guess, wrist, 8)
+    q, ok = _newton(chain, tcp, tool, guess, wrist, 10)
     problems = []
     if not ok.all():
         i = int(np.flatnonzero(~ok)[0])
         # after a singularity found at the same sample: Newton stalls at singularities
         problems.append((i, 1.5, NoIkSolution("inverse kinematics did not converge on the path")))
-    branches = [robot.branch(q_nodes[i]) for i in range(len(nodes))]
-    for i in range(1, len(nodes)):
-        if branches[i] != branches[0]:
-            message = f"the configuration changes from {_describe(robot, q_nodes[0])} to {_describe(robot, q_nodes[i])}"
-            problems.append((nodes[i], 3, ConfigurationChange(message, hint="a LIN or CIRC keeps its configuration; use PTP")))
-            break
+    # No branch comparison here: a continuous Newton path changes configuration only through a
+    # singularity or a jump, which _check reports where they happen (and Robot.branch of arms
+    # without a closed form can change label between neighbouring samples away from any).
     return q, problems
 
 

@@ -33,6 +33,15 @@ class Segment:
 
 
 @dataclass(frozen=True)
+class Blend:
+    """The robot rounds the corner into instruction `instruction` from `start` to `end` (s)."""
+
+    instruction: int
+    start: float
+    end: float
+
+
+@dataclass(frozen=True)
 class Event:
     """A zero-duration instruction (output, input wait, gripper, comment) at `time`."""
 
@@ -54,6 +63,7 @@ class Trajectory:
     events: list[Event] = field(default_factory=list)
     warnings: list[MotionWarning] = field(default_factory=list)
     tcp_velocity: np.ndarray | None = None  # (N, 3) m/s in world, J(q) qd of the TCP point
+    blends: list[Blend] = field(default_factory=list)
     joint_names: tuple[str, ...] = ()
     base: Pose = field(default_factory=Pose)
     robot: str = ""
@@ -128,6 +138,7 @@ class Trajectory:
             instruction=self.instruction[keep],
             segments=[s for s in self.segments if s.end >= start and s.start <= end],
             events=[e for e in self.events if start <= e.time <= end],
+            blends=[b for b in self.blends if b.end >= start and b.start <= end],
             warnings=list(self.warnings))
 
     def at_instruction(self, index: int) -> Trajectory:

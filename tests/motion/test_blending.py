@@ -167,3 +167,15 @@ def test_random_lin_chains_keep_blends_in_their_zones(kr6, offsets, zone, speed)
     assert np.all(on_path | inside)
     assert_within_limits(traj, kr6)
     assert_tcp_speed_kept(traj, moves)
+
+
+def test_trajectory_lists_its_blends(kr6):
+    p1, p2, p3 = (offset_target(kr6, Q0, *o) for o in ((0.1, 0, 0), (0.1, 0.1, 0), (0.0, 0.1, 0)))
+    moves = [Lin(p1, speed=0.3, zone=0.02), Lin(p2, speed=0.3, zone=0.02), Lin(p3, speed=0.3)]
+    traj = plan_instructions(kr6, moves, start=Q0)
+    assert [b.instruction for b in traj.blends] == [1, 2]
+    for blend, corner in zip(traj.blends, (p1, p2)):
+        inside = (traj.t >= blend.start) & (traj.t <= blend.end)
+        d = np.linalg.norm(traj.tcp_positions[inside] - corner.pose.p, axis=1)
+        assert d.max() <= 0.02 + 1e-6 and d.min() > 0.002
+        assert traj.segment(blend.instruction).start == pytest.approx(blend.start)

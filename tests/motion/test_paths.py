@@ -186,3 +186,57 @@ def test_lin_through_the_wrist_singularity_is_an_error(name):
     blind = MotionOptions(checks=PathChecks(wrist=0.0, shoulder=0.0, elbow=0.0, max_step=10.0))
     with pytest.raises(ConfigurationChange):
         plan_instructions(robot, [lin], start=q0, options=blind)
+
+
+@settings(max_examples=6, deadline=None)
+@given(perturb, offsets, turns)
+def test_lines_stay_straight_with_a_long_tool(jiggle, offset, turn):
+    """The TCP 300 mm out on a tilted torch: joint interpolation errors grow with the lever arm."""
+    from olp.geometry import Pose
+    from olp.motion import TargetResolver
+
+    robot = load_robot("kuka_kr6_r900_sixx")
+    torch = Pose.from_kuka_abc(0, 50, 300, 0, -30, 0)
+    q0 = start_of(robot, "kuka_kr6_r900_sixx", jiggle)
+    target = offset_target(robot, q0, *offset, rotvec=turn, tool=torch.matrix)
+    lin = Lin(target, speed=0.5, tool="torch")
+    try:
+        traj = plan_instructions(robot, [lin], start=q0, resolver=TargetResolver(robot, tools={"torch": torch}))
+    except MotionError:
+        return
+    a, b = (robot.fk_matrix(q0) @ torch.matrix)[:3, 3], target.pose.p
+    d = (b - a) / np.linalg.norm(b - a)
+    rel = traj.tcp_positions - a
+    assert np.linalg.norm(rel - np.outer(rel @ d, d), axis=1).max() < ON_PATH
+    assert traj.tcp[-1] == pytest.approx(target.pose.matrix, abs=1e-8)
+
+
+@pytest.mark.parametrize("kind", ["natural", "clamped", "bezier"])
+def test_spline_kinds_pass_their_points(kr6, kind):
+    from olp.motion import MotionOptions
+
+    q0 = nominal("kuka_kr6_r900_sixx")
+    pts = [offset_target(kr6, q0, 0.05, 0.05, 0.0), offset_target(kr6, q0, 0.1, 0.0, 0.02),
+           offset_target(kr6, q0, 0.15, -0.05, 0.0)]
+    options = MotionOptions(spline=kind, bezier_tau=1.3 if kind == "bezier" else 1.0)
+    spline = Spline(tuple(pts), speed=0.2)
+    traj = plan_instructions(kr6, [spline], start=q0, options=options)
+    for p in pts:
+        assert np.linalg.norm(traj.tcp_positions - p.pose.p, axis=1).min() < 0.2 * 0.004
+    assert_within_limits(traj, kr6)
+    assert_tcp_speed_kept(traj, [spline])
+
+
+def test_circ_with_joint_interpolated_orientation_keeps_the_arc(kr6):
+    q0 = nominal("kuka_kr6_r900_sixx")
+    via, end = offset_target(kr6, q0, 0.05, 0.05), offset_target(kr6, q0, 0.1, 0.0, rotvec=(0, 0, 0.6))
+    traj = plan_instructions(kr6, [Circ(via, end, speed=0.1, orientation="joint")], start=q0)
+    centre = kr6.fk_matrix(q0)[:3, 3] + [0.05, 0.0, 0.0]
+    assert np.abs(np.linalg.norm(traj.tcp_positions - centre, axis=1) - 0.05).max() < ON_PATH
+    assert traj.tcp[-1] == pytest.approx(end.pose.matrix, abs=1e-7)  # orientation arrives too
+    # the wrist axes move in proportion to the swept angle
+    rel = traj.tcp_positions - centre
+    phi = np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))
+    frac = (phi - phi[0]) / (phi[-1] - phi[0])
+    expected = q0[3:] + frac[:, None] * (traj.q[-1, 3:] - q0[3:])
+    assert np.abs(traj.q[:, 3:] - expected).max() < 1e-4

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -18,9 +19,8 @@ zones = st.one_of(st.none(), st.floats(0.001, 0.05))
 
 
 @st.composite
-def programs(draw):
+def programs(draw, name: str):
     """A start configuration and 2..5 moves to nearby targets (joint offsets up to ~0.3 rad)."""
-    name = draw(st.sampled_from(ROBOTS))
     robot = load_robot(name)
     q = nominal(name) + np.array(draw(st.tuples(*[st.floats(-0.25, 0.25)] * 6)))
     start = q.copy()
@@ -53,10 +53,11 @@ def programs(draw):
     return robot, start, moves
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(programs())
-def test_random_programs_keep_every_limit(case):
-    robot, start, moves = case
+@pytest.mark.parametrize("name", ROBOTS)
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_random_programs_keep_every_limit(name, data):
+    robot, start, moves = data.draw(programs(name))
     try:
         traj = plan_instructions(robot, moves, start=start)
     except MotionError as err:  # a typed error, located at an instruction of the program
