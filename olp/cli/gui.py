@@ -13,6 +13,8 @@ import sys
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("cell", nargs="?", help="cell folder or cell.xml")
     parser.add_argument("program", nargs="?", help="program file, or a program name in CELL/programs/")
+    parser.add_argument("--pendant", action="store_true",
+                        help="open the virtual teach pendant dock (the 3D robot then follows the pendant)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -33,4 +35,4 @@ def run(args: argparse.Namespace) -> int:
         print(f"olp gui: the desktop application needs {err.name or err}: install olp with its GUI "
               "dependencies", file=sys.stderr)
         return 2
-    return run_app(args.cell, args.program)
+    return run_app(args.cell, args.program, pendant=args.pendant)

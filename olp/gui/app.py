@@ -47,13 +47,18 @@ def main_window(doc=None, settings=None, size=None):
     return window
 
 
-def run(cell=None, program=None, argv=None) -> int:
-    """Open `cell`/`program` (an OlpError about them is raised before any window opens)."""
+def run(cell=None, program=None, argv=None, pendant: bool = False) -> int:
+    """Open `cell`/`program` (an OlpError about them is raised before any window opens);
+    `pendant` adds the virtual teach pendant dock."""
     from olp.session import Document
 
     doc = Document.open(cell, program) if cell is not None else None
     app = application(argv)
     window = main_window(doc)
+    if pendant:
+        from olp.gui.pendant import attach_pendant
+
+        attach_pendant(window)
     window.raise_()
     _close_on_ctrl_c(app, window)
     return app.exec()

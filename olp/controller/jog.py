@@ -1,0 +1,360 @@
+"""Jogging: one key moves one axis, or the TCP along / about one axis of a coordinate system.
+
+Every control cycle ruckig moves the jogged quantity one step (velocity control while a key is
+held, position control for an increment, velocity zero to stop), so the motion is smooth and
+jerk-limited. Before a step is taken the guard is asked about the state the robot would stop at
+if it began braking after that step; if that state is not allowed, the robot brakes from where it
+is now instead, and that stopping point was the one found allowed a cycle earlier. So jogging
+stops before a software limit, a singularity or a collision and never passes through one.
+
+Cartesian jogging works on a 6-vector s: (x, y, z) metres along and (rx, ry, rz) radians about
+the axes of the chosen frame, counted from the pose at the key press; each step's pose is solved
+by IK near the current joints. Speeds at 100 % jog override keep the TCP and the flange within
+the T1 limit of 250 mm/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import ControlInterface, InputParameter, OutputParameter, Result, Ruckig, Trajectory
+
+from olp.controller.guard import MotionGuard, Verdict
+from olp.controller.speed import MonitoredPoints
+from olp.controller.state import T1_SPEED_LIMIT
+from olp.robot import ik_opw
+
+CYCLE = 0.012  # s: the KUKA interpolation cycle
+COORDINATES = ("axis", "world", "robot", "base", "tool")
+CAP_MARGIN = 0.98  # jog speeds aim this far under the T1 cap
+REST = 1e-9  # speed (m/s, rad/s) below which a dof stands still
+UNREACHABLE = Verdict("reach", "Workspace limit: the position cannot be reached")
+
+
+@dataclass(frozen=True)
+class Increment:
+    """One key press moves this far: `linear` m in Cartesian modes, `angular` rad for rotations
+    and axes. The pendant's 10 / 1 / 0.1 mean mm and degrees at once."""
+
+    linear: float
+    angular: float
+
+    @classmethod
+    def mm_deg(cls, value: float) -> Increment:
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"an increment must be positive, not {value!r}")
+        return cls(value / 1000.0, math.radians(value))
+
+    @property
+    def label(self) -> str:
+        return f"{self.linear * 1000:g} mm / {math.degrees(self.angular):g}°"
+
+
+INCREMENTS = (None, Increment.mm_deg(10), Increment.mm_deg(1), Increment.mm_deg(0.1))
+
+
+@dataclass(frozen=True)
+class JogSpeeds:
+    """Jog speeds at 100 % jog override. Axes: fractions of the robot's limits."""
+
+    axis_velocity: float = 0.2
+    axis_acceleration: float = 0.5
+    axis_jerk: float = 0.5
+    linear_velocity: float = T1_SPEED_LIMIT  # m/s
+    linear_acceleration: float = 1.0  # m/s^2
+    linear_jerk: float = 10.0  # m/s^3
+    angular_velocity: float = math.radians(45.0)  # rad/s
+    angular_acceleration: float = math.radians(180.0)
+    angular_jerk: float = math.radians(1800.0)
+
+
+@dataclass
+class JogResult:
+    q: np.ndarray
+    verdict: Verdict | None = None  # why the jog stopped early (posted once)
+    frozen: bool = False  # stopped on the spot (no braking possible)
+
+
+class CartesianMap:
+    """s (6,) in the jog frame -> flange pose in the robot base -> joints."""
+
+    def __init__(self, robot, base: np.ndarray, tool: np.ndarray, q0, frame_rotation: np.ndarray) -> None:
+        self.robot = robot
+        self.base_inv = np.linalg.inv(base)
+        self.tool_inv = np.linalg.inv(tool)
+        self.tcp0 = base @ robot.fk_matrix(q0) @ tool
+        self.frame = np.asarray(frame_rotation, dtype=float)
+        self.revolute = np.array([j.type != "prismatic" for j in robot.chain.joints])
+
+    def flange(self, s) -> np.ndarray:
+        s = np.asarray(s, dtype=float)
+        tcp = np.eye(4)
+        turn = self.frame @ _rotation(s[3:]) @ self.frame.T
+        tcp[:3, :3] = turn @ self.tcp0[:3, :3]
+        tcp[:3, 3] = self.tcp0[:3, 3] + self.frame @ s[:3]
+        return self.base_inv @ tcp @ self.tool_inv
+
+    def joints(self, s, near) -> np.ndarray | None:
+        """The IK solution nearest `near`, whole turns unwrapped towards it (limits are the
+        guard's business, so a solution just past a limit is still found and refused there)."""
+        near = np.asarray(near, dtype=float)
+        flange = self.flange(s)
+        if self.robot.opw is not None:  # the closed form alone: no branch labels, no sorting
+            solutions = [q for _, q in ik_opw.solve(self.robot.opw, flange, q4_hint=near[3])]
+        else:
+            solutions = list(self.robot.ik(flange, near=near, within_limits=False).solutions)
+        if not solutions:
+            return None
+        best, best_d = None, math.inf
+        for q in solutions:
+            q = np.asarray(q, dtype=float)
+            q = np.where(self.revolute, q + 2 * np.pi * np.round((near - q) / (2 * np.pi)), q)
+            d = float(np.sum((q - near) ** 2))
+            if d < best_d:
+                best, best_d = q, d
+        return best
+
+
+def _rotation(rotvec) -> np.ndarray:
+    """Rodrigues for one small rotation vector (faster than the general batched helper)."""
+    x, y, z = (float(v) for v in rotvec)
+    angle = math.sqrt(x * x + y * y + z * z)
+    if angle < 1e-15:
+        return np.eye(3)
+    x, y, z = x / angle, y / angle, z / angle
+    c, s = math.cos(angle), math.sin(angle)
+    t = 1.0 - c
+    return np.array([[c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+                     [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+                     [z * x * t - y * s, z * y * t + x * s, c + z * z * t]])
+
+
+class _Motion:
+    """One jog from key press to standstill."""
+
+    def __init__(self, key: int, direction: int, increment: Increment | None, cartesian: CartesianMap | None,
+                 start: np.ndarray, vmax: np.ndarray, amax: np.ndarray, jmax: np.ndarray) -> None:
+        self.key, self.direction, self.increment = key, direction, increment
+        self.cartesian = cartesian
+        self.held = True
+        self.blocked: Verdict | None = None
+        n = len(start)
+        self.inp = InputParameter(n)
+        self.inp.current_position = [float(v) for v in start]
+        self.inp.current_velocity = [0.0] * n
+        self.inp.current_acceleration = [0.0] * n
+        self.inp.max_velocity = [float(v) for v in vmax]
+        self.inp.max_acceleration = [float(v) for v in amax]
+        self.inp.max_jerk = [float(v) for v in jmax]
+        self.inp.target_acceleration = [0.0] * n
+        self.inp.target_velocity = [0.0] * n
+        self.inp.target_position = list(self.inp.current_position)
+        self.goal = None
+        if increment is not None:
+            step = increment.linear if cartesian is not None and key < 3 else increment.angular
+            goal = list(self.inp.current_position)
+            goal[key] += direction * step
+            self.goal = goal
+        self.looked = None  # guard assessment of the last accepted stopping point
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return np.asarray(self.inp.current_velocity)
+
+    @property
+    def moving(self) -> bool:
+        return bool(np.any(np.abs(self.inp.current_velocity) > REST)
+                    or np.any(np.abs(self.inp.current_acceleration) > REST))
+
+    def command(self, braking: bool) -> None:
+        inp = self.inp
+        if braking or self.blocked is not None or (self.goal is None and not self.held):
+            inp.control_interface = ControlInterface.Velocity
+            inp.target_velocity = [0.0] * len(inp.target_velocity)
+        elif self.goal is not None:
+            inp.control_interface = ControlInterface.Position
+            inp.target_position = self.goal
+            inp.target_velocity = [0.0] * len(inp.target_velocity)
+        else:
+            inp.control_interface = ControlInterface.Velocity
+            target = [0.0] * len(inp.target_velocity)
+            target[self.key] = self.direction * inp.max_velocity[self.key]
+            inp.target_velocity = target
+
+    @property
+    def finished(self) -> bool:
+        """Standing still with nothing more to do."""
+        if self.moving:
+            return False
+        if self.blocked is not None or self.goal is not None:
+            return True
+        return not self.held
+
+
+class Jogger:
+    """Runs one jog at a time; `step(q)` once per control cycle."""
+
+    def __init__(self, robot, guard: MotionGuard, dt: float = CYCLE, speeds: JogSpeeds | None = None,
+                 cap: float = T1_SPEED_LIMIT) -> None:
+        self.robot, self.guard, self.dt = robot, guard, dt
+        self.speeds = speeds or JogSpeeds()
+        self.cap = cap
+        n = robot.dof
+        self._otg = Ruckig(n, dt)
+        self._out = OutputParameter(n)
+        self._brake = Ruckig(n)
+        self._brake_traj = Trajectory(n)
+        self.motion: _Motion | None = None
+
+    # -- keys ---------------------------------------------------------------------------------
+
+    @property
+    def active(self) -> bool:
+        return self.motion is not None
+
+    @property
+    def moving(self) -> bool:
+        return self.motion is not None and self.motion.moving
+
+    def press(self, q, key: int, direction: int, *, coordinates: str, increment: Increment | None,
+              override: float, base: np.ndarray, tool: np.ndarray, frame_rotation: np.ndarray | None = None,
+              points: MonitoredPoints | None = None) -> bool:
+        """Start jogging `key` (axis index, or 0..5 = x y z rx ry rz) in `direction` (+1/-1).
+        Returns False while another jog is still moving (one jog at a time)."""
+        if coordinates not in COORDINATES:
+            raise ValueError(f"coordinates must be one of {COORDINATES}, not {coordinates!r}")
+        if direction not in (1, -1):
+            raise ValueError("direction must be +1 or -1")
+        m = self.motion
+        if m is not None:
+            if m.key == key and m.direction == direction and m.goal is None and m.blocked is None:
+                m.held = True  # pressed again while still coasting: carry on
+                return True
+            if m.moving:
+                return False
+        q = np.asarray(q, dtype=float)
+        s, o = self.speeds, max(min(override, 1.0), 0.01)
+        n = self.robot.dof
+        if coordinates == "axis":
+            if not 0 <= key < n:
+                raise ValueError(f"axis index {key} is out of range (0..{n - 1})")
+            points = points or MonitoredPoints(self.robot, base, tool)
+            lever = points.levers(q)
+            vmax = np.minimum(s.axis_velocity * self.robot.velocity_limits,
+                              CAP_MARGIN * self.cap / np.maximum(lever, 1e-6)) * o
+            amax = s.axis_acceleration * self.robot.acceleration_limits
+            jmax = s.axis_jerk * self.robot.jerk_limits
+            sign = float(self.robot.controller.axis_sign[key])
+            self.motion = _Motion(key, direction * (1 if sign > 0 else -1), increment, None, q, vmax, amax, jmax)
+        else:
+            if not 0 <= key < 6:
+                raise ValueError(f"Cartesian key {key} is out of range (0..5)")
+            if frame_rotation is None:
+                raise ValueError("Cartesian jogging needs the frame's rotation")
+            reach = float(np.linalg.norm(np.asarray(tool)[:3, 3]))  # TCP to flange: the flange's lever
+            angular = min(s.angular_velocity, CAP_MARGIN * self.cap / max(reach, 1e-6))
+            vmax = np.array([s.linear_velocity * CAP_MARGIN] * 3 + [angular] * 3) * o
+            amax = np.array([s.linear_acceleration] * 3 + [s.angular_acceleration] * 3)
+            jmax = np.array([s.linear_jerk] * 3 + [s.angular_jerk] * 3)
+            mapping = CartesianMap(self.robot, base, tool, q, frame_rotation)
+            self.motion = _Motion(key, direction, increment, mapping, np.zeros(6), vmax, amax, jmax)
+        self.motion.looked = self.guard.assess(q, singular=self.motion.cartesian is not None)
+        return True
+
+    def release(self, key: int | None = None) -> None:
+        """Let go of a key (None: any). A continuous jog brakes; an increment completes."""
+        m = self.motion
+        if m is not None and (key is None or m.key == key):
+            m.held = False
+
+    def halt(self) -> None:
+        """Stop on the spot (E-stop, enabling switch, mode change): the jog is over."""
+        self.motion = None
+
+    def close(self) -> None:
+        """Drop the ruckig objects now (nanobind complains about any still alive at exit)."""
+        self.motion = None
+        self._otg = self._out = self._brake = self._brake_traj = None
+
+    # -- the control cycle ----------------------------------------------------------------------
+
+    def step(self, q) -> JogResult:
+        m = self.motion
+        q = np.asarray(q, dtype=float)
+        if m is None:
+            return JogResult(q)
+        braking = m.blocked is not None or (m.goal is None and not m.held)
+        m.command(braking)
+        result = self._otg.update(m.inp, self._out)
+        if result not in (Result.Working, Result.Finished):
+            self.motion = None
+            return JogResult(q, Verdict("jog", f"Jogging stopped: trajectory error {result}"), frozen=True)
+        q_next = self._joints(m, self._out.new_position, q)
+        verdict = None
+        if q_next is None:
+            verdict = UNREACHABLE
+        elif not braking:
+            verdict = self._check(m, q, q_next)
+        if verdict is not None:
+            m.blocked = verdict
+            m.command(True)  # brake from the current state: its stopping point was checked
+            self._otg.update(m.inp, self._out)
+            q_next = self._joints(m, self._out.new_position, q)
+            if q_next is None or not self._continuous(q, q_next, self.dt):
+                self.motion = None  # cannot even brake smoothly: stand still
+                return JogResult(q, verdict, frozen=True)
+        elif q_next is not None and braking and not self._continuous(q, q_next, self.dt):
+            self.motion = None
+            return JogResult(q, Verdict("singularity", self.guard.singularity_text(q)), frozen=True)
+        self._out.pass_to_input(m.inp)
+        if m.finished:
+            if not m.held or m.goal is not None:
+                self.motion = None
+        return JogResult(q_next, verdict)
+
+    def _joints(self, m: _Motion, position, near) -> np.ndarray | None:
+        if m.cartesian is None:
+            return np.asarray(position, dtype=float)
+        return m.cartesian.joints(position, near)
+
+    def _check(self, m: _Motion, q, q_next) -> Verdict | None:
+        """Is the step to q_next allowed, and is stopping after it still allowed?"""
+        if m.cartesian is not None and not self._continuous(q, q_next, self.dt):
+            return Verdict("singularity", self.guard.singularity_text(q))
+        stop_at, brake_time = self._stopping_point(m)
+        q_stop = self._joints(m, stop_at, q_next)
+        if q_stop is None:
+            return UNREACHABLE
+        if m.cartesian is not None and not self._continuous(q_next, q_stop, max(brake_time, self.dt), 1.5):
+            return Verdict("singularity", self.guard.singularity_text(q_next))
+        looked = self.guard.assess(q_stop, singular=m.cartesian is not None)
+        verdict = self.guard.verdict(m.looked, looked)
+        if verdict is None:
+            m.looked = looked
+        return verdict
+
+    def _stopping_point(self, m: _Motion) -> tuple[list, float]:
+        """Where braking right after this step would end, and how long it would take."""
+        out = self._out
+        if all(abs(v) <= REST for v in out.new_velocity) and all(abs(a) <= REST for a in out.new_acceleration):
+            return list(out.new_position), 0.0
+        brake = InputParameter(len(out.new_position))
+        brake.control_interface = ControlInterface.Velocity
+        brake.current_position = out.new_position
+        brake.current_velocity = out.new_velocity
+        brake.current_acceleration = out.new_acceleration
+        brake.target_velocity = [0.0] * len(out.new_position)
+        brake.target_acceleration = [0.0] * len(out.new_position)
+        brake.max_velocity = m.inp.max_velocity
+        brake.max_acceleration = m.inp.max_acceleration
+        brake.max_jerk = m.inp.max_jerk
+        self._brake.calculate(brake, self._brake_traj)
+        duration = self._brake_traj.duration
+        return list(self._brake_traj.at_time(duration)[0]), duration
+
+    def _continuous(self, q0, q1, seconds: float, slack: float = 1.0) -> bool:
+        """Joints move no faster than their limits allow: no IK jump (which means a singularity)."""
+        step = np.abs(np.asarray(q1) - np.asarray(q0))
+        return bool(np.all(step <= self.robot.velocity_limits * seconds * slack + 1e-9))

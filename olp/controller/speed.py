@@ -1,0 +1,49 @@
+"""The two points T1 speed monitoring watches: the TCP and the flange centre, in world (m).
+
+`levers(q)` gives, per axis, the larger distance of the two points from that axis: turning only
+that axis at w rad/s moves them at most lever * w, which is how axis jogging stays under the cap.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from olp.motion.kinematics import joint_frames
+
+
+class MonitoredPoints:
+    def __init__(self, robot, base: np.ndarray, tool: np.ndarray) -> None:
+        self.robot = robot
+        self.base = np.asarray(base, dtype=float)
+        self.tool = np.asarray(tool, dtype=float)
+        self.prismatic = np.array([j.type == "prismatic" for j in robot.chain.joints])
+
+    def points(self, q) -> np.ndarray:
+        """(2, 3): TCP and flange in world for one joint vector."""
+        return self.points_batch(np.asarray(q, dtype=float)[None])[0]
+
+    def points_batch(self, q) -> np.ndarray:
+        """(N, 2, 3) for joints (N, dof)."""
+        _, _, flange = joint_frames(self.robot.chain, np.asarray(q, dtype=float))
+        tcp = flange @ self.tool
+        both = np.stack([tcp[:, :3, 3], flange[:, :3, 3]], axis=1)
+        return both @ self.base[:3, :3].T + self.base[:3, 3]
+
+    def levers(self, q) -> np.ndarray:
+        """(dof,) m per rad (1 for prismatic axes): the most either point moves per unit of the axis."""
+        origins, axes, flange = joint_frames(self.robot.chain, np.asarray(q, dtype=float)[None])
+        tcp = (flange[0] @ self.tool)[:3, 3]
+        out = np.ones(len(self.prismatic))
+        for i, (o, a) in enumerate(zip(origins[0], axes[0])):
+            if self.prismatic[i]:
+                continue
+            a = a / np.linalg.norm(a)
+            out[i] = max(np.linalg.norm(np.cross(a, p - o)) for p in (tcp, flange[0][:3, 3]))
+        return out
+
+
+def chord_speeds(points: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(N-1,) the faster of the two points' straight-line speeds between samples (m/s)."""
+    dt = np.maximum(np.diff(t), 1e-12)
+    moved = np.linalg.norm(np.diff(points, axis=0), axis=2).max(axis=1)
+    return moved / dt

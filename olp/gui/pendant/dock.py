@@ -1,0 +1,316 @@
+"""`PendantDock`: the virtual teach pendant as a dock widget over a `VirtualController`.
+
+A 12 ms timer steps the controller by the time that really passed (several cycles if the GUI was
+busy); the widgets refresh when the controller announces a change (the position at most 30 times
+a second). Keyboard, while the pendant has the focus: hold Shift = enabling switch;
+Q W E R T Y = + and A S D F G H = - of the six jog rows; hold Enter = start, hold Backspace =
+start backwards, Esc = STOP. Losing the focus lets go of everything, like putting the pendant down.
+"""
+
+from __future__ import annotations
+
+from PySide6 import QtCore, QtWidgets
+from PySide6.QtCore import Qt, Signal
+
+from olp.gui.pendant.controls import EnablingSwitch, EStopButton, ModeSelector, StartKeys, StatusStrip, no_focus
+from olp.gui.pendant.keys import MINUS_KEYS, PLUS_KEYS, JogPanel
+from olp.gui.pendant.views import MessageView, PositionView, ProgramView
+
+TICK_MS = 12  # the controller's interpolation cycle
+POSE_REFRESH_MS = 33
+MAX_STEP_S = 0.1  # after a long stall the controller catches up at most this much at once
+
+STYLE = """
+QWidget#pendantPanel { background: #eceef1; }
+QFrame#pendantStatus { background: #2b3038; color: #e9edf2; border-radius: 3px; }
+QFrame#pendantStatus QLabel { color: #e9edf2; }
+QPushButton#jogKey { font-size: 15pt; font-weight: bold; background: #dfe3e8; border: 1px solid #aab1ba;
+                     border-radius: 4px; }
+QPushButton#jogKey:pressed, QPushButton#jogKey[lit="true"] { background: #f2b233; border-color: #b07a10; }
+QLabel#jogLabel { font-size: 11pt; }
+QPushButton#coordButton, QPushButton#modeButton { padding: 4px 8px; background: #dfe3e8;
+                     border: 1px solid #aab1ba; }
+QPushButton#coordButton:checked { background: #3f6fb5; color: white; border-color: #2c5190; }
+QPushButton#modeButton { font-weight: bold; min-width: 3.2em; }
+QPushButton#modeButton:checked { background: #2b3038; color: white; }
+QPushButton#enablingSwitch { background: #d8dce1; border: 2px solid #9aa2ac; border-radius: 6px;
+                     font-weight: bold; }
+QPushButton#enablingSwitch[state="on"] { background: #38a956; color: white; border-color: #237a3b; }
+QPushButton#enablingSwitch[state="panic"] { background: #d9534f; color: white; border-color: #9c2f2b; }
+QPushButton#panicButton { font-size: 8pt; color: #7b2a26; }
+QPushButton#startKey { background: #3aa55a; color: white; font-weight: bold; border-radius: 4px; }
+QPushButton#startKey:pressed { background: #26803f; }
+QPushButton#startBack { background: #4f7f62; color: white; font-weight: bold; border-radius: 4px; }
+QPushButton#stopKey { background: #c9302c; color: white; font-weight: bold; border-radius: 4px; }
+QPushButton#startKey:disabled, QPushButton#startBack:disabled { background: #b9c3bb; }
+QListWidget#pendantMessages { background: white; }
+QLabel#keyHint { color: #6b737d; font-size: 8pt; }
+"""
+
+
+class PendantPanel(QtWidgets.QWidget):
+    pose_shown = Signal(object, str)  # joints (rad), active tool: for a 3D view to follow
+
+    def __init__(self, controller, parent=None) -> None:
+        super().__init__(parent)
+        self.controller = controller
+        self.setObjectName("pendantPanel")
+        self.setAttribute(Qt.WidgetAttribute.WA_StyledBackground, True)
+        self.setStyleSheet(STYLE)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self._build()
+        self._dirty: set[str] = {"pose", "state", "messages", "program", "pointer", "jog"}
+        self._clock = QtCore.QElapsedTimer()
+        self._clock.start()
+        self._tick_timer = QtCore.QTimer(self)
+        self._tick_timer.setTimerType(Qt.TimerType.PreciseTimer)
+        self._tick_timer.setInterval(TICK_MS)
+        self._tick_timer.timeout.connect(self._tick)
+        self._refresh_timer = QtCore.QTimer(self)
+        self._refresh_timer.setSingleShot(True)
+        self._refresh_timer.timeout.connect(self.refresh)
+        controller.changed.connect(self._on_changed)
+        self.refresh()
+        self._tick_timer.start()
+
+    # -- layout ---------------------------------------------------------------------------------
+
+    def _build(self) -> None:
+        c = self.controller
+        self.status = StatusStrip(c)
+        self.messages = MessageView(c)
+        self.program = ProgramView(c)
+        self.jog = JogPanel(c)
+        self.position = PositionView(c)
+        self.estop = EStopButton(c)
+        self.modes = ModeSelector(c)
+        self.enabling = EnablingSwitch(c)
+        self.start_keys = StartKeys(c)
+
+        teach = QtWidgets.QHBoxLayout()
+        teach.setSpacing(3)
+        self.teach_buttons = {}
+        for key, text, tip in (
+                ("select", "Select line", "Block selection: set the program pointer to the selected line (BCO next)"),
+                ("PTP", "PTP", "Record a PTP to the robot's pose after the selected line"),
+                ("LIN", "LIN", "Record a LIN to the robot's pose after the selected line"),
+                ("aux", "CIRC aux", "Store the robot's pose as the auxiliary point of the next CIRC"),
+                ("CIRC", "CIRC", "Record a CIRC through the stored auxiliary point to the robot's pose"),
+                ("touchup", "Touch up", "Overwrite the selected line's point with the robot's pose")):
+            button = no_focus(QtWidgets.QPushButton(text))
+            button.setToolTip(tip)
+            button.clicked.connect(lambda _c=False, k=key: self._teach(k))
+            self.teach_buttons[key] = button
+            teach.addWidget(button)
+
+        program_box = QtWidgets.QGroupBox("Program")
+        program_layout = QtWidgets.QVBoxLayout(program_box)
+        program_layout.setContentsMargins(6, 6, 6, 6)
+        program_layout.addWidget(self.program, 1)
+        program_layout.addLayout(teach)
+        jog_box = QtWidgets.QGroupBox("Jog")
+        jog_layout = QtWidgets.QVBoxLayout(jog_box)
+        jog_layout.setContentsMargins(6, 6, 6, 6)
+        jog_layout.addWidget(self.jog)
+        jog_box.setFixedWidth(290)
+        middle = QtWidgets.QHBoxLayout()
+        middle.addWidget(program_box, 1)
+        middle.addWidget(jog_box)
+
+        self.drives = no_focus(QtWidgets.QPushButton("Drives ON"))
+        self.drives.setToolTip("AUT: switch the drives on (in T1 / T2 the enabling switch does it)")
+        self.drives.clicked.connect(lambda: self.controller.switch_drives_on())
+        self.run_mode = no_focus(QtWidgets.QPushButton())
+        self.run_mode.setToolTip("Program run mode: GO runs on, MSTEP stops after every motion")
+        self.run_mode.clicked.connect(self._toggle_run_mode)
+        left = QtWidgets.QVBoxLayout()
+        left.setSpacing(4)
+        left.addWidget(self.modes)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.drives)
+        row.addWidget(self.run_mode)
+        left.addLayout(row)
+        pov = QtWidgets.QHBoxLayout()
+        pov.addWidget(QtWidgets.QLabel("POV"))
+        self.pov = no_focus(QtWidgets.QSlider(Qt.Orientation.Horizontal))
+        self.pov.setRange(1, 100)
+        self.pov.setToolTip("Program override: % of the programmed speed")
+        self.pov.valueChanged.connect(lambda v: self.controller.set_program_override(v / 100.0))
+        self.pov_value = QtWidgets.QLabel()
+        self.pov_value.setMinimumWidth(40)
+        pov.addWidget(self.pov, 1)
+        pov.addWidget(self.pov_value)
+        right = QtWidgets.QVBoxLayout()
+        right.setSpacing(4)
+        right.addWidget(self.start_keys)
+        right.addLayout(pov)
+        bottom = QtWidgets.QHBoxLayout()
+        bottom.setSpacing(10)
+        bottom.addWidget(self.estop)
+        bottom.addLayout(left)
+        bottom.addWidget(self.enabling, 1)
+        bottom.addLayout(right, 1)
+
+        hint = QtWidgets.QLabel("Keys: hold Shift = enabling switch · Q W E R T Y = +  A S D F G H = − · "
+                                "hold Enter = Start · hold Backspace = Start − · Esc = STOP")
+        hint.setObjectName("keyHint")
+        hint.setWordWrap(True)
+
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.setContentsMargins(6, 6, 6, 6)
+        layout.setSpacing(6)
+        layout.addWidget(self.status)
+        layout.addWidget(self.messages)
+        layout.addLayout(middle, 1)
+        layout.addWidget(self.position)
+        layout.addLayout(bottom)
+        layout.addWidget(hint)
+
+    # -- actions --------------------------------------------------------------------------------
+
+    def _teach(self, key: str) -> None:
+        c = self.controller
+        cursor = self.program.cursor_line
+        if key == "select":
+            if cursor is not None:
+                c.set_pointer(cursor)
+        elif key == "aux":
+            c.teach_aux_point()
+        elif key == "touchup":
+            c.touch_up(cursor)
+        else:
+            index = None if cursor is None else cursor + 1
+            line = c.record(key, index)
+            if line is not None:
+                self._dirty.add("program")
+                self.refresh()
+                self.program.select_line(line)
+
+    def _toggle_run_mode(self) -> None:
+        self.controller.set_run_mode("step" if self.controller.run_mode == "go" else "go")
+
+    # -- keyboard -------------------------------------------------------------------------------
+
+    def _jog_key(self, key: int) -> tuple[int, int] | None:
+        text = chr(key) if 0 < key < 0x110000 else ""
+        if text and text in PLUS_KEYS:
+            return PLUS_KEYS.index(text), +1
+        if text and text in MINUS_KEYS:
+            return MINUS_KEYS.index(text), -1
+        return None
+
+    def keyPressEvent(self, event) -> None:
+        if event.isAutoRepeat():
+            return
+        c, key = self.controller, event.key()
+        jog = self._jog_key(key)
+        if key == Qt.Key.Key_Shift:
+            c.set_enabling("middle")
+        elif jog is not None:
+            c.jog_press(*jog)
+        elif key in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
+            c.start()
+        elif key == Qt.Key.Key_Backspace:
+            c.start(backward=True)
+        elif key == Qt.Key.Key_Escape:
+            c.stop()
+        else:
+            super().keyPressEvent(event)
+
+    def keyReleaseEvent(self, event) -> None:
+        if event.isAutoRepeat():
+            return
+        c, key = self.controller, event.key()
+        jog = self._jog_key(key)
+        if key == Qt.Key.Key_Shift:
+            c.set_enabling("released")
+        elif jog is not None:
+            c.jog_release(jog[0])
+        elif key in (Qt.Key.Key_Return, Qt.Key.Key_Enter, Qt.Key.Key_Backspace):
+            c.release_start()
+        else:
+            super().keyReleaseEvent(event)
+
+    def focusOutEvent(self, event) -> None:
+        c = self.controller
+        c.jog_release()
+        c.release_start()
+        if c.safety.enabling.value == "middle" and not self.enabling.button.isDown():
+            c.set_enabling("released")
+        super().focusOutEvent(event)
+
+    # -- clock and refresh ----------------------------------------------------------------------
+
+    def _tick(self) -> None:
+        elapsed = self._clock.restart() / 1000.0
+        self.controller.step(min(elapsed, MAX_STEP_S))
+
+    def _on_changed(self, topics) -> None:
+        self._dirty |= topics
+        if not self._refresh_timer.isActive():
+            self._refresh_timer.start(0 if topics - {"pose"} else POSE_REFRESH_MS)
+
+    def refresh(self) -> None:
+        dirty, self._dirty = self._dirty, set()
+        c = self.controller
+        if "program" in dirty:
+            self.program.refresh_program()
+        if dirty & {"pointer", "program"}:
+            self.program.refresh_pointer()
+        if "messages" in dirty:
+            self.messages.refresh()
+        if dirty & {"state", "jog", "messages", "pointer"}:
+            self.status.refresh()
+            self.modes.refresh()
+            self.enabling.refresh()
+            self.jog.refresh()
+            aut = c.safety.mode.value == "AUT"
+            self.drives.setEnabled(aut and not c.safety.drives_on)
+            self.drives.setText("Drives are on" if aut and c.safety.drives_on else "Drives ON")
+            self.run_mode.setText("GO" if c.run_mode == "go" or aut else "MSTEP")
+            self.start_keys.backward.setEnabled(not aut)
+            percent = round(c.safety.program_override * 100)
+            if self.pov.value() != percent:
+                self.pov.blockSignals(True)
+                self.pov.setValue(percent)
+                self.pov.blockSignals(False)
+            self.pov_value.setText(f"{percent} %")
+            self.estop.update()
+            self.teach_buttons["CIRC"].setText("CIRC" + (" (aux ✓)" if c.aux_q is not None else ""))
+        if dirty & {"pose", "state"}:
+            self.position.refresh()
+            self.pose_shown.emit(c.joints, c.tool)
+
+    def shutdown(self) -> None:
+        self._tick_timer.stop()
+        self._refresh_timer.stop()
+        self.controller.changed.disconnect(self._on_changed)
+
+
+class PendantDock(QtWidgets.QDockWidget):
+    """The pendant in a dock; `pose_shown(q, tool)` lets a 3D view follow the robot."""
+
+    pose_shown = Signal(object, str)
+
+    def __init__(self, controller, parent=None) -> None:
+        super().__init__("Teach Pendant", parent)
+        self.setObjectName("pendant")  # saveState needs a stable name
+        self.setFeatures(QtWidgets.QDockWidget.DockWidgetFeature.DockWidgetMovable
+                         | QtWidgets.QDockWidget.DockWidgetFeature.DockWidgetClosable
+                         | QtWidgets.QDockWidget.DockWidgetFeature.DockWidgetFloatable)
+        self.panel: PendantPanel | None = None
+        self.set_controller(controller)
+
+    @property
+    def controller(self):
+        return self.panel.controller
+
+    def set_controller(self, controller) -> None:
+        """Show another controller (e.g. after another document was opened)."""
+        if self.panel is not None:
+            self.panel.shutdown()
+            self.panel.deleteLater()
+        self.panel = PendantPanel(controller, self)
+        self.panel.pose_shown.connect(self.pose_shown.emit)
+        self.setWidget(self.panel)
+        self.setMinimumWidth(700)

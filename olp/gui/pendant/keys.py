@@ -1,0 +1,152 @@
+"""The jog keys: a − and a + key per row, labelled A1..A6 or X Y Z A B C (ABB: Rx Ry Rz) by the
+coordinate system; the coordinate system, tool, base, increment and jog override (HOV) above."""
+
+from __future__ import annotations
+
+from PySide6 import QtWidgets
+from PySide6.QtCore import Qt
+
+from olp.controller import INCREMENTS, Increment
+from olp.gui.pendant.controls import base_label, no_focus
+
+PLUS_KEYS = "QWERTY"  # keyboard: row i + is PLUS_KEYS[i], - is MINUS_KEYS[i]
+MINUS_KEYS = "ASDFGH"
+
+
+class JogPanel(QtWidgets.QWidget):
+    def __init__(self, controller, parent=None) -> None:
+        super().__init__(parent)
+        self.controller = controller
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(5)
+
+        self.coordinate_group = QtWidgets.QButtonGroup(self)
+        row = QtWidgets.QHBoxLayout()
+        row.setSpacing(0)
+        self.coordinate_buttons = {}
+        for key, label in controller.coordinate_systems():
+            button = no_focus(QtWidgets.QPushButton(label))
+            button.setCheckable(True)
+            button.setObjectName("coordButton")
+            button.clicked.connect(lambda _c=False, k=key: controller.set_coordinates(k))
+            self.coordinate_group.addButton(button)
+            self.coordinate_buttons[key] = button
+            row.addWidget(button)
+        layout.addLayout(row)
+
+        form = QtWidgets.QFormLayout()
+        form.setContentsMargins(0, 0, 0, 0)
+        form.setHorizontalSpacing(6)
+        form.setVerticalSpacing(3)
+        self.tool = no_focus(QtWidgets.QComboBox())
+        self.tool.addItems(["tool0"] + [t.name for t in controller.cell.tools])
+        self.tool.textActivated.connect(controller.set_tool)
+        self.base = no_focus(QtWidgets.QComboBox())
+        self.base.addItems(["world"] + [f.name for f in controller.cell.frames])
+        self.base.textActivated.connect(controller.set_base)
+        self.increment = no_focus(QtWidgets.QComboBox())
+        for inc in INCREMENTS:
+            self.increment.addItem("Continuous" if inc is None else inc.label, inc)
+        self.increment.currentIndexChanged.connect(
+            lambda i: controller.set_increment(self.increment.itemData(i)))
+        self.custom = no_focus(QtWidgets.QDoubleSpinBox())
+        self.custom.setRange(0.001, 100.0)
+        self.custom.setDecimals(3)
+        self.custom.setValue(5.0)
+        self.custom.setSuffix(" mm/°")
+        self.custom.setToolTip("Your own increment: mm for translations, degrees for rotations and axes")
+        use_custom = no_focus(QtWidgets.QPushButton("Use"))
+        use_custom.clicked.connect(self._use_custom)
+        custom_row = QtWidgets.QHBoxLayout()
+        custom_row.addWidget(self.custom, 1)
+        custom_row.addWidget(use_custom)
+        form.addRow("Tool", self.tool)
+        form.addRow(base_label(controller), self.base)
+        form.addRow("Increment", self.increment)
+        form.addRow("Custom", custom_row)
+        layout.addLayout(form)
+
+        grid = QtWidgets.QGridLayout()
+        grid.setHorizontalSpacing(4)
+        grid.setVerticalSpacing(4)
+        self.labels, self.minus, self.plus = [], [], []
+        for i in range(6):
+            minus = no_focus(QtWidgets.QPushButton("−"))
+            plus = no_focus(QtWidgets.QPushButton("+"))
+            label = QtWidgets.QLabel()
+            label.setObjectName("jogLabel")
+            label.setAlignment(Qt.AlignmentFlag.AlignCenter)
+            for button, direction, key in ((minus, -1, MINUS_KEYS[i]), (plus, +1, PLUS_KEYS[i])):
+                button.setObjectName("jogKey")
+                button.setMinimumSize(64, 38)
+                button.setToolTip(f"key {key}")
+                button.pressed.connect(lambda r=i, d=direction: controller.jog_press(r, d))
+                button.released.connect(lambda r=i: controller.jog_release(r))
+            grid.addWidget(minus, i, 0)
+            grid.addWidget(label, i, 1)
+            grid.addWidget(plus, i, 2)
+            self.minus.append(minus)
+            self.plus.append(plus)
+            self.labels.append(label)
+        grid.setColumnStretch(1, 1)
+        layout.addLayout(grid)
+
+        hov = QtWidgets.QHBoxLayout()
+        hov.addWidget(QtWidgets.QLabel("HOV"))
+        self.hov = no_focus(QtWidgets.QSlider(Qt.Orientation.Horizontal))
+        self.hov.setRange(1, 100)
+        self.hov.setToolTip("Jog override: jog speed in % of 250 mm/s")
+        self.hov.valueChanged.connect(lambda v: controller.set_jog_override(v / 100.0))
+        self.hov_value = QtWidgets.QLabel()
+        self.hov_value.setMinimumWidth(40)
+        hov.addWidget(self.hov, 1)
+        hov.addWidget(self.hov_value)
+        layout.addLayout(hov)
+        layout.addStretch(1)
+
+    def _use_custom(self) -> None:
+        value = Increment.mm_deg(self.custom.value())
+        index = self.increment.findText(value.label)
+        if index < 0:
+            self.increment.addItem(value.label, value)
+            index = self.increment.count() - 1
+        self.increment.setCurrentIndex(index)
+
+    def refresh(self) -> None:
+        c = self.controller
+        self.coordinate_buttons[c.coordinates].setChecked(True)
+        for i, text in enumerate(c.jog_labels()):
+            keys = f"&minus;&nbsp;{MINUS_KEYS[i]} &nbsp;&middot;&nbsp; {PLUS_KEYS[i]}&nbsp;+"
+            self.labels[i].setText(f"<b>{text}</b><br><span style='color:#7a828c;font-size:7pt'>{keys}</span>")
+        active = c.active_jog
+        may_jog = c.safety.mode in c.safety.jog_modes
+        for button in self.minus + self.plus:
+            button.setEnabled(may_jog)
+        for i in range(6):
+            for button, direction in ((self.minus[i], -1), (self.plus[i], 1)):
+                lit = active == (i, direction)
+                if button.property("lit") != lit:
+                    button.setProperty("lit", lit)
+                    button.style().unpolish(button)
+                    button.style().polish(button)
+        _set_combo(self.tool, c.tool)
+        _set_combo(self.base, c.base)
+        index = next((k for k in range(self.increment.count()) if self.increment.itemData(k) == c.increment), 0)
+        if index != self.increment.currentIndex():
+            self.increment.blockSignals(True)
+            self.increment.setCurrentIndex(index)
+            self.increment.blockSignals(False)
+        percent = round(c.safety.jog_override * 100)
+        if self.hov.value() != percent:
+            self.hov.blockSignals(True)
+            self.hov.setValue(percent)
+            self.hov.blockSignals(False)
+        self.hov_value.setText(f"{percent} %")
+
+
+def _set_combo(combo: QtWidgets.QComboBox, text: str) -> None:
+    if combo.currentText() != text:
+        combo.blockSignals(True)
+        combo.setCurrentText(text)
+        combo.blockSignals(False)

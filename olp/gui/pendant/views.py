@@ -1,0 +1,205 @@
+"""What the pendant's screen shows: the message window, the program with its pointer, and the
+position (axes, Cartesian pose, S/T or cf). Read from the controller on refresh."""
+
+from __future__ import annotations
+
+from PySide6 import QtGui, QtWidgets
+from PySide6.QtCore import Qt
+
+from olp.gui import style
+from olp.gui.pendant.controls import no_focus
+from olp.program.listing import instruction_text
+
+POINTER = "\u25b6"
+SEVERITY_MARK = {"error": "\u25cf", "warning": "\u25b2", "info": "\u2139"}
+
+
+class MessageView(QtWidgets.QWidget):
+    def __init__(self, controller, parent=None) -> None:
+        super().__init__(parent)
+        self.controller = controller
+        layout = QtWidgets.QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(4)
+        self.list = no_focus(QtWidgets.QListWidget())
+        self.list.setObjectName("pendantMessages")
+        self.list.setWordWrap(True)
+        rows = self.list.fontMetrics().lineSpacing() + 4
+        self.list.setFixedHeight(4 * rows + 2 * self.list.frameWidth() + 4)  # four messages in view
+        buttons = QtWidgets.QVBoxLayout()
+        buttons.setSpacing(3)
+        self.ok = no_focus(QtWidgets.QPushButton("OK"))
+        self.ok.setToolTip("Acknowledge the selected (or newest) message")
+        self.all_ok = no_focus(QtWidgets.QPushButton("All OK"))
+        self.all_ok.setToolTip("Acknowledge every message whose cause is gone")
+        self.ok.clicked.connect(self._acknowledge)
+        self.all_ok.clicked.connect(controller.acknowledge_all)
+        buttons.addWidget(self.ok)
+        buttons.addWidget(self.all_ok)
+        buttons.addStretch(1)
+        layout.addWidget(self.list, 1)
+        layout.addLayout(buttons)
+
+    def _acknowledge(self) -> None:
+        item = self.list.currentItem() or self.list.item(0)
+        if item is not None:
+            self.controller.acknowledge(item.data(Qt.ItemDataRole.UserRole))
+
+    def refresh(self) -> None:
+        self.list.clear()
+        for message in self.controller.messages:
+            item = QtWidgets.QListWidgetItem(f"{SEVERITY_MARK[message.severity]}  {message.text}")
+            item.setData(Qt.ItemDataRole.UserRole, message.id)
+            item.setForeground(style.SEVERITY[message.severity])
+            if message.blocking:
+                font = item.font()
+                font.setBold(True)
+                item.setFont(font)
+            self.list.addItem(item)
+        if not self.list.count():
+            placeholder = QtWidgets.QListWidgetItem("no messages")
+            placeholder.setForeground(QtGui.QColor(150, 155, 160))
+            placeholder.setFlags(Qt.ItemFlag.NoItemFlags)
+            self.list.addItem(placeholder)
+        self.ok.setEnabled(len(self.controller.messages) > 0)
+        self.all_ok.setEnabled(len(self.controller.messages) > 0)
+
+
+class ProgramView(QtWidgets.QTableWidget):
+    """One row per line; the program pointer as a yellow arrow; the selected row is the edit
+    cursor that teaching and touch-up act on."""
+
+    def __init__(self, controller, parent=None) -> None:
+        super().__init__(0, 3, parent)
+        self.controller = controller
+        no_focus(self)
+        self.setObjectName("pendantProgram")
+        self.setHorizontalHeaderLabels(["", "Line", "Instruction"])
+        self.verticalHeader().hide()
+        self.verticalHeader().setDefaultSectionSize(22)
+        self.setSelectionBehavior(QtWidgets.QAbstractItemView.SelectionBehavior.SelectRows)
+        self.setSelectionMode(QtWidgets.QAbstractItemView.SelectionMode.SingleSelection)
+        self.setEditTriggers(QtWidgets.QAbstractItemView.EditTrigger.NoEditTriggers)
+        self.setShowGrid(False)
+        header = self.horizontalHeader()
+        header.setSectionResizeMode(0, QtWidgets.QHeaderView.ResizeMode.Fixed)
+        header.setSectionResizeMode(1, QtWidgets.QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(2, QtWidgets.QHeaderView.ResizeMode.Stretch)
+        self.setColumnWidth(0, 22)
+        font = QtGui.QFont(style.MONO)
+        font.setPointSizeF(9.0)
+        self.setFont(font)
+        self._pointer = None
+
+    def paintEvent(self, event) -> None:
+        super().paintEvent(event)
+        if self.rowCount() == 0:  # what to do with an empty program
+            painter = QtGui.QPainter(self.viewport())
+            painter.setPen(QtGui.QColor(130, 136, 144))
+            painter.drawText(self.viewport().rect().adjusted(12, 12, -12, -12),
+                             Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft | Qt.TextFlag.TextWordWrap,
+                             "Empty program. Hold the enabling switch (Shift), jog the robot to a point "
+                             "and press PTP or LIN to record it. A CIRC takes two points: CIRC aux first.")
+            painter.end()
+
+    @property
+    def cursor_line(self) -> int | None:
+        rows = self.selectionModel().selectedRows()
+        return rows[0].row() if rows else None
+
+    def refresh_program(self) -> None:
+        program = self.controller.program
+        self.setRowCount(len(program.instructions))
+        for row, ins in enumerate(program.instructions):
+            for col, text in ((1, f"{row + 1}"), (2, instruction_text(program, ins))):
+                item = QtWidgets.QTableWidgetItem(text)
+                if col == 2:
+                    item.setForeground(style.MOTION.get(text.split(" ")[0], style.TEXT))
+                self.setItem(row, col, item)
+            self.setItem(row, 0, QtWidgets.QTableWidgetItem(""))
+        self._pointer = None
+        self.refresh_pointer()
+        self.viewport().update()
+
+    def refresh_pointer(self) -> None:
+        line = self.controller.pointer
+        if line == self._pointer:
+            return
+        for row in (self._pointer, line):
+            if row is None or row >= self.rowCount():
+                continue
+            here = row == line
+            self.item(row, 0).setText(POINTER if here else "")
+            self.item(row, 0).setForeground(style.POINTER)
+            for col in range(3):
+                self.item(row, col).setBackground(style.POINTER_ROW if here else QtGui.QBrush())
+        self._pointer = line
+        if line is not None and line < self.rowCount():
+            self.scrollToItem(self.item(line, 1))
+
+    def select_line(self, line: int | None) -> None:
+        if line is None or line >= self.rowCount():
+            self.clearSelection()
+        else:
+            self.selectRow(line)
+
+
+class PositionView(QtWidgets.QWidget):
+    """Axis values (deg) and the TCP in the active base (mm, deg), with S/T (KUKA) or cf (ABB)."""
+
+    def __init__(self, controller, parent=None) -> None:
+        super().__init__(parent)
+        self.controller = controller
+        layout = QtWidgets.QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(8)
+        mono = QtGui.QFont(style.MONO)
+        mono.setPointSizeF(9.5)
+        self.axes_box = QtWidgets.QGroupBox("Axes [deg]")
+        self.cart_box = QtWidgets.QGroupBox("Cartesian")
+        self.axis_values, self.cart_values = [], []
+        axes = QtWidgets.QGridLayout(self.axes_box)
+        for i, name in enumerate(controller.robot.axis_names):
+            value = QtWidgets.QLabel()
+            value.setFont(mono)
+            value.setAlignment(Qt.AlignmentFlag.AlignRight)
+            axes.addWidget(QtWidgets.QLabel(name), i % 3, 2 * (i // 3))
+            axes.addWidget(value, i % 3, 2 * (i // 3) + 1)
+            self.axis_values.append(value)
+        cart = QtWidgets.QGridLayout(self.cart_box)
+        kuka = controller.vendor == "KUKA"
+        names = ("X", "Y", "Z", "A", "B", "C", "S", "T") if kuka else (
+            "X", "Y", "Z", "q1", "q2", "q3", "q4", "cf")
+        places = [(0, 0), (1, 0), (2, 0), (0, 1), (1, 1), (2, 1)] + (
+            [(0, 2), (1, 2)] if kuka else [(3, 1), (0, 2)])
+        for name, (row, pair) in zip(names, places):
+            value = QtWidgets.QLabel()
+            value.setFont(mono)
+            value.setAlignment(Qt.AlignmentFlag.AlignRight)
+            cart.addWidget(QtWidgets.QLabel(name), row, 2 * pair)
+            cart.addWidget(value, row, 2 * pair + 1)
+            self.cart_values.append(value)
+        cart.setColumnMinimumWidth(1, 78)
+        cart.setColumnMinimumWidth(3, 78)
+        layout.addWidget(self.axes_box)
+        layout.addWidget(self.cart_box, 1)
+
+    def refresh(self) -> None:
+        c = self.controller
+        r = c.readout()
+        for label, value in zip(self.axis_values, r.axes_deg):
+            label.setText(f"{value:9.2f}")
+        self.cart_box.setTitle(f"Cartesian [mm, deg]  base {r.base}, tool {r.tool}")
+        if c.vendor == "KUKA":
+            values = [f"{_angle(v):9.2f}" for v in r.xyz_mm] + [f"{_angle(v):9.2f}" for v in r.abc_deg] + [f"{r.status:>3} 'B{r.status:03b}'",
+                                                                      f"{r.turn:>3} 'B{r.turn:06b}'"]
+        else:
+            values = [f"{v:9.2f}" for v in r.xyz_mm] + [f"{v:9.5f}" for v in r.quaternion] + [
+                "[" + ",".join(str(v) for v in r.cf) + "]"]
+        for label, text in zip(self.cart_values, values):
+            label.setText(text)
+
+
+def _angle(value: float) -> float:
+    """-180.00 reads as 180.00, as the controllers show it."""
+    return 180.0 if round(value, 2) == -180.0 else value
