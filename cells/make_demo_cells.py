@@ -6,7 +6,7 @@ it (nearest to the previous point), stores that joint vector as the point's join
 branch as the configuration, and refuses to write a point that is unreachable within the joint
 limits (with a margin). Geometry (torch TCP, seams, heights) comes from make_meshes.py.
 
-    python cells/make_meshes.py && python cells/make_demo_cells.py
+    python cells/make_meshes.py && python cells/make_demo_cells.py [OUTPUT_FOLDER]
 """
 
 from __future__ import annotations
@@ -153,30 +153,66 @@ def welding_cell() -> Cell:
     )
 
 
-def _best_roll(teacher: Teacher, frames: list[tuple[np.ndarray, np.ndarray, np.ndarray]], frame: str):
-    """The rotation of the torch about its own axis that keeps a seam's points well reachable.
+def _best_roll(teacher: Teacher, seam, taught, frame: str, steps: int = 61):
+    """The rotation of the torch about its own axis for one seam (approach, weld, retract).
 
-    frames: (position mm, torch direction, travel direction) along the seam; returns the x hint
-    function to use for all of them.
+    seam(s) -> (position mm, torch direction, travel direction) along the weld for s in [0, 1];
+    taught: the same triples of the points that will be taught (approach, start, ..., retract).
+    A roll is tried in 15 degree steps and kept only if the robot can follow the whole seam
+    densely (IK nearest to the previous sample, 5 deg inside the limits, no jumps) with A5 at
+    least MIN_WRIST_BEND from the wrist singularity; of those the one whose taught points lie
+    nearest the home position wins. Returns the x hint function to use for every point.
     """
-    best = None
     home = np.asarray(teacher.robot.home)
+    best = None
     for roll in range(0, 360, 15):
         def x_hint(d, t, roll=math.radians(roll)):
             side = np.cross(d, t)
             return math.cos(roll) * t + math.sin(roll) * side
-        cost, q = 0.0, teacher.q
-        for p, d, t in frames:
-            q = teacher.solve(tool_pose(p, d, x_hint(d, t)), frame, near=q)
+
+        def solve(p, d, t, near):
+            return teacher.solve(tool_pose(p, d, x_hint(d, t)), frame, near=near)
+
+        q = solve(*taught[0], teacher.q)  # the approach, from where the robot was
+        for s in np.linspace(0.0, 1.0, steps):
             if q is None:
                 break
-            cost += float(np.sum((q - home) ** 2)) + (10.0 if abs(q[4]) < math.radians(15) else 0.0)
-        else:
-            if best is None or cost < best[0]:
-                best = (cost, x_hint)
+            previous, q = q, solve(*seam(s), q)
+            if q is None or abs(q[4]) < MIN_WRIST_BEND or np.max(np.abs(q - previous)) > math.radians(15):
+                q = None
+        if q is None:
+            continue
+        cost, chain = 0.0, teacher.q
+        for p, d, t in taught:
+            chain = solve(p, d, t, chain)
+            if chain is None:
+                break
+            cost += float(np.sum((chain - home) ** 2))
+        if chain is not None and (best is None or cost < best[0]):
+            best = (cost, x_hint)
     if best is None:
         raise SystemExit("no torch roll reaches the whole seam")
     return best[1]
+
+
+MIN_WRIST_BEND = math.radians(30.0)  # |A5| along every seam: well away from the wrist singularity
+APPROACH = 60.0  # mm: approach distance along the torch axis
+RETRACT = 60.0  # mm: retract distance along the torch axis
+CLEAR_Z = 200.0  # mm in the workpiece frame: after a seam the torch lifts this high (web: 90 mm)
+WORK_ANGLE = math.radians(45.0)  # torch against the plate, in the fillet's bisecting plane
+PUSH_ANGLE = math.radians(10.0)  # torch leaning ahead along the travel (forehand welding)
+WELD_SPEED = 8.0  # mm/s
+# The pipe seam: the half facing away from the robot and the web, welded clockwise (seen from
+# above) from phi = 45 deg over 0 and -90 to -135 deg. Near the robot (phi = 180) the torch would
+# point along the forearm (A5 = 0); towards the web (phi = 90) the web is in the way.
+PIPE_ARC = (45.0, -45.0, -135.0)  # start, middle, end (deg, about the pipe's axis)
+
+
+def _torch_direction(outward: np.ndarray, tvec: np.ndarray) -> np.ndarray:
+    """Torch axis (pointing at the root) for a fillet whose free side is `outward`."""
+    d = -math.sin(WORK_ANGLE) * outward + math.cos(WORK_ANGLE) * np.array([0.0, 0.0, -1.0])
+    d = math.cos(PUSH_ANGLE) * d + math.sin(PUSH_ANGLE) * tvec
+    return d / np.linalg.norm(d)
 
 
 def weld_program(cell: Cell) -> Program:
@@ -184,60 +220,83 @@ def weld_program(cell: Cell) -> Program:
     prog.defaults(tool="torch", frame="workpiece")
     t = Teacher(cell, prog, "torch")
     home = t.joints("home", (0, -90, 90, 0, 30, 0))
+
+    def teach(tag: str, seam, names_s, from_home: bool = False):
+        """The points of one seam: above (straight above the approach, at CLEAR_Z; not for the
+        seam the robot reaches from home), approach (along the torch axis), the seam points at
+        the fractions names_s = ((name, s), ...), retract (along the torch axis) and lift
+        (straight up from there, clear of the web)."""
+        (p0, d0, t0), (p1, d1, t1) = seam(0.0), seam(1.0)
+        approach, retract = p0 - APPROACH * d0, p1 - RETRACT * d1
+        taught = [(approach, d0, t0)] + [seam(s) for _, s in names_s] + [(retract, d1, t1)]
+        x_hint = _best_roll(t, seam, taught, "workpiece")
+        names = ["approach"] + [n for n, _ in names_s] + ["retract", "lift"]
+        taught.append((np.array([retract[0], retract[1], CLEAR_Z]), d1, t1))
+        if not from_home:
+            names.insert(0, "above")
+            taught.insert(0, (np.array([approach[0], approach[1], CLEAR_Z]), d0, t0))
+        return {n: t.point(f"{tag}_{n}", tool_pose(p, d, x_hint(d, tv)), "workpiece")
+                for n, (p, d, tv) in zip(names, taught)}
+
     prog.comment("Arc welding: two fillet seams along the web plate, then half of the pipe seam")
     prog.set_output("torch_on", False).set_output("gas_on", False)
     prog.ptp(home, velocity=100)
-    travel_angle = math.radians(10.0)  # push the torch slightly ahead (forehand welding)
-    standoff = 60.0  # mm, approach and retract distance along the torch axis
     for side, (start, end) in geo.seam_lines().items():
         tvec = (end - start) / np.linalg.norm(end - start)
         away = np.array([0.0, -1.0 if side == "left" else 1.0, 0.0])  # from the web outwards
-        d = -away / math.sqrt(2) + np.array([0, 0, -1]) / math.sqrt(2)  # 45 deg work angle
-        d = math.cos(travel_angle) * d + math.sin(travel_angle) * tvec
-        seam = [(start - standoff * d, d, tvec), (start, d, tvec), (end, d, tvec),
-                (end - standoff * d, d, tvec)]
-        x_hint = _best_roll(t, seam, "workpiece")
-        tag = side[0].upper()
-        approach, first, last, retract = (
-            t.point(f"{tag}{name}", tool_pose(p, dd, x_hint(dd, tt)), "workpiece")
-            for name, (p, dd, tt) in zip(("_approach", "_start", "_end", "_retract"), seam)
-        )
+        d = _torch_direction(away, tvec)
+
+        def seam(s, start=start, end=end, d=d, tvec=tvec):
+            return start + s * (end - start), d, tvec
+
+        pts = teach(side[0].upper(), seam, (("start", 0.0), ("end", 1.0)), from_home=side == "left")
         prog.comment(f"fillet seam {side} of the web")
-        prog.ptp(approach, velocity=60, zone=20)
-        prog.lin(first, speed=150, zone=None)
+        _approach(prog, pts)
         _arc_on(prog)
-        prog.lin(last, speed=8, zone=None)
+        prog.lin(pts["end"], speed=WELD_SPEED, zone=None)
         _arc_off(prog)
-        prog.lin(retract, speed=150, zone=10)
-    # Pipe stub: a fillet all around; the robot welds the half away from the web (phi 150..330 deg)
-    # in two arcs, the torch tilted 45 deg outwards and turning with the seam. The other half is
-    # welded after the part has been turned.
+        _depart(prog, pts)
+
     cx, cy = geo.PIPE_CENTRE
     z = geo.PLATE[2]
+    phi0, phi_mid, phi1 = PIPE_ARC
 
-    def on_pipe(phi_deg: float, lift: float = 0.0):
-        phi = math.radians(phi_deg)
+    def on_pipe(s: float):
+        phi = math.radians(phi0 + s * (phi1 - phi0))
         n = np.array([math.cos(phi), math.sin(phi), 0.0])
-        tvec = np.array([-math.sin(phi), math.cos(phi), 0.0])
-        d = (-n + np.array([0.0, 0.0, -1.0])) / math.sqrt(2)
+        tvec = np.sign(phi1 - phi0) * np.array([-math.sin(phi), math.cos(phi), 0.0])
         root = np.array([cx, cy, z]) + geo.PIPE_RADIUS * n
-        return root - lift * d, d, tvec
+        return root, _torch_direction(n, tvec), tvec
 
-    arc = [on_pipe(150, standoff)] + [on_pipe(phi) for phi in (150, 195, 240, 285, 330)]
-    arc.append(on_pipe(330, standoff))
-    x_hint = _best_roll(t, arc, "workpiece")
-    names = ("C_approach", "C_start", "C_aux1", "C_mid", "C_aux2", "C_end", "C_retract")
-    refs = [t.point(n, tool_pose(p, d, x_hint(d, tv)), "workpiece") for n, (p, d, tv) in zip(names, arc)]
-    prog.comment("pipe stub, the half away from the web: two arcs of 90 deg")
-    prog.ptp(refs[0], velocity=60, zone=20)
-    prog.lin(refs[1], speed=150, zone=None)
+    s_mid = (phi_mid - phi0) / (phi1 - phi0)
+    pts = teach("C", on_pipe, (("start", 0.0), ("aux1", s_mid / 2), ("mid", s_mid),
+                               ("aux2", (1 + s_mid) / 2), ("end", 1.0)))
+    prog.comment("pipe stub, the half away from the robot and the web: two arcs of 90 deg")
+    _approach(prog, pts)
     _arc_on(prog)
-    prog.circ(refs[2], refs[3], speed=8, zone=2)
-    prog.circ(refs[4], refs[5], speed=8, zone=None)
+    prog.circ(pts["aux1"], pts["mid"], speed=WELD_SPEED, zone=2)
+    prog.circ(pts["aux2"], pts["end"], speed=WELD_SPEED, zone=None)
     _arc_off(prog)
-    prog.lin(refs[6], speed=150, zone=10)
+    _depart(prog, pts)
     prog.ptp(home, velocity=100, zone=None)
     return prog
+
+
+def _approach(prog: Program, pts: dict) -> None:
+    """PTP high above the seam (from home: straight to the approach point), down to the
+    approach point, then along the torch axis onto the seam start, stopping exactly."""
+    if "above" in pts:
+        prog.ptp(pts["above"], velocity=60, zone=20)
+        prog.lin(pts["approach"], speed=250, zone=10)
+    else:
+        prog.ptp(pts["approach"], velocity=60, zone=20)
+    prog.lin(pts["start"], speed=150, zone=None)
+
+
+def _depart(prog: Program, pts: dict) -> None:
+    """Back along the torch axis, then straight up clear of the web before any PTP."""
+    prog.lin(pts["retract"], speed=150, zone=10)
+    prog.lin(pts["lift"], speed=250, zone=20)
 
 
 def _arc_on(prog: Program) -> None:
@@ -320,7 +379,9 @@ def pick_program(cell: Cell) -> Program:
         drop_above = t.point(f"place{i}_above", mm(qx, 0, h + lift, 0, 180, 0), "pallet")
         drop = t.point(f"place{i}", mm(qx, 0, h, 0, 180, 0), "pallet")
         prog.comment(f"box {i}")
-        prog.ptp(above, velocity=80, zone=30)
+        # exact stop above the box: WAIT FOR stops the controller's advance run, so a zone here
+        # would not be used anyway (and the checker warns about it)
+        prog.ptp(above, velocity=80, zone=None)
         prog.wait_input("part_present", True, timeout=10.0)
         prog.lin(pick, speed=200, zone=None)
         prog.set_output("vacuum_on", True).wait_input("vacuum_ok", True, timeout=1.0)
@@ -338,14 +399,23 @@ def pick_program(cell: Cell) -> Program:
 # -- (c) collision demo --------------------------------------------------------------------------
 
 
+# The robot stands at the origin turned a quarter turn, so that its home position (A1 = 0, arm
+# stretched forward) points along +y, clear of everything; the building pillar stands on the
+# straight line between the two casting stands (world x = 800 mm).
+COLLISION_ROBOT_YAW = 90.0
+PILLAR = (900.0, 0.0, 200.0)  # x, y, radius (mm)
+
+
 def collision_cell() -> Cell:
+    px, py, radius = PILLAR
     return Cell(
         name="collision_demo",
         description=(
             "ABB IRB 2600 with a deburring spindle between two castings; a building pillar "
-            "stands between them. The bundled program's straight move hits the pillar."
+            "stands between them. deburr_naive's straight move hits the pillar; deburr_safe goes "
+            "round it."
         ),
-        robots=(RobotPlacement("r1", "abb_irb2600", mm(0, 0, 0)),),
+        robots=(RobotPlacement("r1", "abb_irb2600", mm(0, 0, 0, COLLISION_ROBOT_YAW, 0, 0)),),
         tools=(
             Tool("spindle", tcp=mm(0, 0, geo.SPINDLE_LENGTH), mass=6.5, cog=(0.0, 0.0, 0.08),
                  shape=Mesh("meshes/spindle.stl", "mm"), colour="#d0d4d8", number=1),
@@ -355,7 +425,8 @@ def collision_cell() -> Cell:
             Frame("stand_right", mm(800, -900, 700), number=2),
         ),
         parts=(
-            Part("pillar", Cylinder(0.2, 3.0), mm(900, 0, 1500), colour="#b0a898", kind="fixture"),
+            Part("pillar", Cylinder(radius / 1000.0, 3.0), mm(px, py, 1500), colour="#b0a898",
+                 kind="fixture"),
             Part("fence", Mesh("meshes/fence.stl", "mm"), mm(300, 0, 0), colour="#e8c02060",
                  kind="fixture"),
             Part("table_left", Box((0.5, 0.5, 0.7)), mm(0, 0, -350), frame="stand_left",
@@ -377,12 +448,26 @@ def collision_cell() -> Cell:
     )
 
 
-def collision_program(cell: Cell) -> Program:
-    prog = Program("deburr_naive", robot="r1",
-                   description="Deburr two castings; the move between them is deliberately naive.")
+# Where deburr_safe passes the pillar: on the robot's side of it, the spindle pointing down,
+# between the pillar (its face at x = 700 mm) and the robot.
+PAST_PILLAR = (420.0, 0.0, 1100.0)
+
+
+def collision_program(cell: Cell, safe: bool = False) -> Program:
+    """deburr_naive (safe=False): the move between the castings is a straight LIN through the
+    pillar. deburr_safe: the same program with that move replaced by PTPs via a point in front
+    of the pillar."""
+    if safe:
+        prog = Program("deburr_safe", robot="r1",
+                       description="Deburr two castings; the move between them goes round the pillar.")
+    else:
+        prog = Program("deburr_naive", robot="r1",
+                       description="Deburr two castings; the move between them is deliberately naive.")
     prog.defaults(tool="spindle")
     t = Teacher(cell, prog, "spindle")
-    home = t.joints("home", (0, -60, 20, 0, 90, 0))  # arm drawn back, clear of the pillar
+    # the program's home: facing the work area between the stands (A1 = -90 deg with the robot
+    # turned a quarter turn), the arm drawn back, clear of the pillar
+    home = t.joints("home", (-COLLISION_ROBOT_YAW, -60, 20, 0, 90, 0))
     down = dict(a=0, b=180, c=0)
     pts = {}
     for side in ("left", "right"):
@@ -393,14 +478,21 @@ def collision_program(cell: Cell) -> Program:
             t.point(f"{side}_aux", mm(0, 120, 100, **down), frame),
             t.point(f"{side}_edge2", mm(-120, 0, 100, **down), frame),
         )
+        if safe and side == "left":  # taught on the way from the left stand to the right one
+            past = t.point("past_pillar", mm(*PAST_PILLAR, **down), "world")
     prog.ptp(home, velocity=100)
     for i, side in enumerate(("left", "right")):
         above, edge, aux, edge2 = pts[side]
-        if i == 1:
+        if i == 1 and safe:
+            prog.comment("round the pillar: a PTP via a point between the robot and the pillar "
+                         "(x = 420 mm) instead of the straight line through it")
+            prog.ptp(past, velocity=80, zone=100)
+            prog.ptp(above, velocity=80, zone=None)
+        elif i == 1:
             prog.comment(
                 "NAIVE MOVE: this LIN goes straight from the left casting to the right one and cuts "
                 "through the pillar (x = 900 mm, y = 0). The collision check must report it; the "
-                "fix is a PTP via a point in front of the pillar (x < 500 mm)."
+                "fix is a PTP via a point in front of the pillar (x < 500 mm), see deburr_safe."
             )
             prog.lin(above, speed=500, zone=None)
         else:
@@ -414,22 +506,29 @@ def collision_program(cell: Cell) -> Program:
     return prog
 
 
-def main() -> None:
-    for make_cell, make_program in (
-        (welding_cell, weld_program),
-        (pick_cell, pick_program),
-        (collision_cell, collision_program),
+def safe_collision_program(cell: Cell) -> Program:
+    return collision_program(cell, safe=True)
+
+
+def main(root: Path = ROOT) -> None:
+    """Write every demo cell and program under `root` (default: this folder)."""
+    for make_cell, make_programs in (
+        (welding_cell, (weld_program,)),
+        (pick_cell, (pick_program,)),
+        (collision_cell, (collision_program, safe_collision_program)),
     ):
         cell = make_cell()
-        folder = ROOT / cell.name
-        folder.mkdir(exist_ok=True)
+        folder = Path(root) / cell.name
+        folder.mkdir(parents=True, exist_ok=True)
         save_cell(cell, folder)
         cell = replace(cell, folder=folder)
-        program = make_program(cell)
         (folder / "programs").mkdir(exist_ok=True)
-        save_program(program, folder / "programs" / f"{program.name}.xml")
-        print(f"{cell.name}: {len(program.points)} points, {len(program.instructions)} instructions")
+        for make_program in make_programs:
+            program = make_program(cell)
+            save_program(program, folder / "programs" / f"{program.name}.xml")
+            print(f"{cell.name}/{program.name}: {len(program.points)} points, "
+                  f"{len(program.instructions)} instructions")
 
 
 if __name__ == "__main__":
-    main()
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT)

@@ -7,7 +7,7 @@ cell.xml places them (tables: centre of the top surface). The numbers that cell.
 programs need (the torch TCP, seam lines, heights) are defined here and imported by
 make_demo_cells.py, so the geometry has one source.
 
-    python cells/make_meshes.py      # writes every mesh; byte-identical on every run
+    python cells/make_meshes.py [OUTPUT_FOLDER]   # every mesh; byte-identical on every run
 """
 
 from __future__ import annotations
@@ -304,9 +304,10 @@ MESHES = {
 }
 
 
-def main() -> None:
+def main(root: Path = ROOT) -> None:
+    """Write every mesh under `root` (default: this folder)."""
     for name, build in MESHES.items():
-        path = ROOT / name
+        path = Path(root) / name
         path.parent.mkdir(parents=True, exist_ok=True)
         mesh = build()
         path.write_bytes(mesh.export(file_type="stl"))
@@ -314,4 +315,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT)

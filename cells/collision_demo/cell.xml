@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <cell format="1" name="collision_demo">
-  <description>ABB IRB 2600 with a deburring spindle between two castings; a building pillar stands between them. The bundled program's straight move hits the pillar.</description>
+  <description>ABB IRB 2600 with a deburring spindle between two castings; a building pillar stands between them. deburr_naive's straight move hits the pillar; deburr_safe goes round it.</description>
   <robot name="r1" model="abb_irb2600">
-    <base x_mm="0" y_mm="0" z_mm="0" a_deg="0" b_deg="0" c_deg="0"/>
+    <base x_mm="0" y_mm="0" z_mm="0" a_deg="90" b_deg="0" c_deg="0"/>
   </robot>
   <tool name="spindle" number="1" mass_kg="6.5" colour="#d0d4d8">
     <tcp x_mm="0" y_mm="0" z_mm="220" a_deg="0" b_deg="0" c_deg="0"/>

@@ -69,7 +69,7 @@
   <instructions>
     <ptp to="home" velocity_percent="100" tool="vacuum"/>
     <comment>box 1</comment>
-    <ptp to="pick1_above" velocity_percent="80" zone_mm="30" tool="vacuum"/>
+    <ptp to="pick1_above" velocity_percent="80" tool="vacuum"/>
     <wait_input signal="part_present" value="true" timeout_s="10"/>
     <lin to="pick1" speed_mm_s="200" tool="vacuum"/>
     <set_output signal="vacuum_on" value="true"/>
@@ -85,7 +85,7 @@
     <set_output signal="blow_off" value="false"/>
     <lin to="place1_above" speed_mm_s="400" zone_mm="20" tool="vacuum"/>
     <comment>box 2</comment>
-    <ptp to="pick2_above" velocity_percent="80" zone_mm="30" tool="vacuum"/>
+    <ptp to="pick2_above" velocity_percent="80" tool="vacuum"/>
     <wait_input signal="part_present" value="true" timeout_s="10"/>
     <lin to="pick2" speed_mm_s="200" tool="vacuum"/>
     <set_output signal="vacuum_on" value="true"/>
@@ -101,7 +101,7 @@
     <set_output signal="blow_off" value="false"/>
     <lin to="place2_above" speed_mm_s="400" zone_mm="20" tool="vacuum"/>
     <comment>box 3</comment>
-    <ptp to="pick3_above" velocity_percent="80" zone_mm="30" tool="vacuum"/>
+    <ptp to="pick3_above" velocity_percent="80" tool="vacuum"/>
     <wait_input signal="part_present" value="true" timeout_s="10"/>
     <lin to="pick3" speed_mm_s="200" tool="vacuum"/>
     <set_output signal="vacuum_on" value="true"/>

@@ -3,46 +3,46 @@
   <description>Deburr two castings; the move between them is deliberately naive.</description>
   <points>
     <point name="home">
-      <joints j1_deg="0" j2_deg="-60" j3_deg="20" j4_deg="0" j5_deg="90" j6_deg="0"/>
+      <joints j1_deg="-90" j2_deg="-60" j3_deg="20" j4_deg="0" j5_deg="90" j6_deg="0"/>
     </point>
     <point name="left_above">
       <pose frame="stand_left" x_mm="0" y_mm="0" z_mm="250" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="48.366" j2_deg="22.478" j3_deg="-25.969" j4_deg="0" j5_deg="93.49" j6_deg="48.366"/>
+        <joints_hint j1_deg="-41.634" j2_deg="22.478" j3_deg="-25.969" j4_deg="0" j5_deg="93.49" j6_deg="48.366"/>
       </pose>
     </point>
     <point name="left_edge">
       <pose frame="stand_left" x_mm="120" y_mm="0" z_mm="100" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="44.37" j2_deg="28.594" j3_deg="-23.601" j4_deg="0" j5_deg="85.007" j6_deg="44.37"/>
+        <joints_hint j1_deg="-45.63" j2_deg="28.594" j3_deg="-23.601" j4_deg="0" j5_deg="85.007" j6_deg="44.37"/>
       </pose>
     </point>
     <point name="left_aux">
       <pose frame="stand_left" x_mm="0" y_mm="120" z_mm="100" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="51.892" j2_deg="29.494" j3_deg="-24.882" j4_deg="0" j5_deg="85.389" j6_deg="51.892"/>
+        <joints_hint j1_deg="-38.108" j2_deg="29.494" j3_deg="-24.882" j4_deg="0" j5_deg="85.389" j6_deg="51.892"/>
       </pose>
     </point>
     <point name="left_edge2">
       <pose frame="stand_left" x_mm="-120" y_mm="0" z_mm="100" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="52.927" j2_deg="14.472" j3_deg="-4.972" j4_deg="0" j5_deg="80.5" j6_deg="52.927"/>
+        <joints_hint j1_deg="-37.073" j2_deg="14.472" j3_deg="-4.972" j4_deg="0" j5_deg="80.5" j6_deg="52.927"/>
       </pose>
     </point>
     <point name="right_above">
       <pose frame="stand_right" x_mm="0" y_mm="0" z_mm="250" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="-48.366" j2_deg="22.478" j3_deg="-25.969" j4_deg="0" j5_deg="93.49" j6_deg="-48.366"/>
+        <joints_hint j1_deg="-138.366" j2_deg="22.478" j3_deg="-25.969" j4_deg="0" j5_deg="93.49" j6_deg="-48.366"/>
       </pose>
     </point>
     <point name="right_edge">
       <pose frame="stand_right" x_mm="120" y_mm="0" z_mm="100" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="-44.37" j2_deg="28.594" j3_deg="-23.601" j4_deg="0" j5_deg="85.007" j6_deg="-44.37"/>
+        <joints_hint j1_deg="-134.37" j2_deg="28.594" j3_deg="-23.601" j4_deg="0" j5_deg="85.007" j6_deg="-44.37"/>
       </pose>
     </point>
     <point name="right_aux">
       <pose frame="stand_right" x_mm="0" y_mm="120" z_mm="100" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="-44.275" j2_deg="13.575" j3_deg="-3.886" j4_deg="0" j5_deg="80.311" j6_deg="-44.275"/>
+        <joints_hint j1_deg="-134.275" j2_deg="13.575" j3_deg="-3.886" j4_deg="0" j5_deg="80.311" j6_deg="-44.275"/>
       </pose>
     </point>
     <point name="right_edge2">
       <pose frame="stand_right" x_mm="-120" y_mm="0" z_mm="100" a_deg="180" b_deg="0" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="-52.927" j2_deg="14.472" j3_deg="-4.972" j4_deg="0" j5_deg="80.5" j6_deg="-52.927"/>
+        <joints_hint j1_deg="-142.927" j2_deg="14.472" j3_deg="-4.972" j4_deg="0" j5_deg="80.5" j6_deg="-52.927"/>
       </pose>
     </point>
   </points>
@@ -54,7 +54,7 @@
     <circ via="left_aux" to="left_edge2" speed_mm_s="50" tool="spindle"/>
     <set_output signal="spindle_on" value="false"/>
     <lin to="left_above" speed_mm_s="200" tool="spindle"/>
-    <comment>NAIVE MOVE: this LIN goes straight from the left casting to the right one and cuts through the pillar (x = 900 mm, y = 0). The collision check must report it; the fix is a PTP via a point in front of the pillar (x &lt; 500 mm).</comment>
+    <comment>NAIVE MOVE: this LIN goes straight from the left casting to the right one and cuts through the pillar (x = 900 mm, y = 0). The collision check must report it; the fix is a PTP via a point in front of the pillar (x &lt; 500 mm), see deburr_safe.</comment>
     <lin to="right_above" speed_mm_s="500" tool="spindle"/>
     <lin to="right_edge" speed_mm_s="200" tool="spindle"/>
     <set_output signal="spindle_on" value="true"/>

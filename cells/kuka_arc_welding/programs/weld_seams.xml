@@ -25,6 +25,16 @@
         <joints_hint j1_deg="18.926" j2_deg="-52.883" j3_deg="92.229" j4_deg="-35.761" j5_deg="48.94" j6_deg="-40.379"/>
       </pose>
     </point>
+    <point name="L_lift">
+      <pose frame="workpiece" x_mm="129.58" y_mm="23.22" z_mm="200" a_deg="109.626" b_deg="-40.635" c_deg="156.581" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="18.926" j2_deg="-61.144" j3_deg="83.399" j4_deg="-29.531" j5_deg="63.383" j6_deg="-51.454"/>
+      </pose>
+    </point>
+    <point name="R_above">
+      <pose frame="workpiece" x_mm="150.42" y_mm="116.78" z_mm="200" a_deg="-149.318" b_deg="-35.932" c_deg="-149.318" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="-27.977" j2_deg="-31.309" j3_deg="32.47" j4_deg="28.955" j5_deg="97.154" j6_deg="19.503"/>
+      </pose>
+    </point>
     <point name="R_approach">
       <pose frame="workpiece" x_mm="150.42" y_mm="116.78" z_mm="51.78" a_deg="-149.318" b_deg="-35.932" c_deg="-149.318" shoulder="front" elbow="up" wrist="noflip">
         <joints_hint j1_deg="-27.977" j2_deg="-28.377" j3_deg="47.083" j4_deg="29.035" j5_deg="81.78" j6_deg="11.023"/>
@@ -45,39 +55,54 @@
         <joints_hint j1_deg="-40.589" j2_deg="-56.744" j3_deg="100.603" j4_deg="28.905" j5_deg="64.908" j6_deg="-11.483"/>
       </pose>
     </point>
+    <point name="R_lift">
+      <pose frame="workpiece" x_mm="-129.58" y_mm="116.78" z_mm="200" a_deg="-149.318" b_deg="-35.932" c_deg="-149.318" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="-40.589" j2_deg="-66.149" j3_deg="92.231" j4_deg="26.333" j5_deg="80.691" j6_deg="-2.882"/>
+      </pose>
+    </point>
+    <point name="C_above">
+      <pose frame="workpiece" x_mm="-13.07" y_mm="1.66" z_mm="200" a_deg="-113.625" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="-15.889" j2_deg="-47.075" j3_deg="59.002" j4_deg="14.751" j5_deg="97.09" j6_deg="46.846"/>
+      </pose>
+    </point>
     <point name="C_approach">
-      <pose frame="workpiece" x_mm="-127.05" y_mm="-21.29" z_mm="52.43" a_deg="-30" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="-20.284" j2_deg="-92.355" j3_deg="146.001" j4_deg="41.097" j5_deg="27.209" j6_deg="94.262"/>
+      <pose frame="workpiece" x_mm="-13.07" y_mm="1.66" z_mm="51.78" a_deg="-113.625" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="-15.889" j2_deg="-41.345" j3_deg="69.626" j4_deg="14.812" j5_deg="81.27" j6_deg="42.687"/>
       </pose>
     </point>
     <point name="C_start">
-      <pose frame="workpiece" x_mm="-90.31" y_mm="-42.5" z_mm="10" a_deg="-30" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="noflip">
-        <joints_hint j1_deg="-14.286" j2_deg="-82.188" j3_deg="144.616" j4_deg="56.86" j5_deg="19.015" j6_deg="82.709"/>
+      <pose frame="workpiece" x_mm="-35.25" y_mm="-35.25" z_mm="10" a_deg="-113.625" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="-13.553" j2_deg="-42.466" j3_deg="78.151" j4_deg="16.065" j5_deg="73.606" j6_deg="42.625"/>
       </pose>
     </point>
     <point name="C_aux1">
-      <pose frame="workpiece" x_mm="-93.81" y_mm="-69.06" z_mm="10" a_deg="15" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="flip">
-        <joints_hint j1_deg="25.444" j2_deg="-82.976" j3_deg="145.609" j4_deg="122.108" j5_deg="-17.412" j6_deg="94.789"/>
+      <pose frame="workpiece" x_mm="-25" y_mm="-60" z_mm="10" a_deg="-158.625" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="0.878" j2_deg="-30.132" j3_deg="53.978" j4_deg="4.11" j5_deg="89.837" j6_deg="18.373"/>
       </pose>
     </point>
     <point name="C_mid">
-      <pose frame="workpiece" x_mm="-77.5" y_mm="-90.31" z_mm="10" a_deg="60" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="flip">
-        <joints_hint j1_deg="36.428" j2_deg="-64.405" j3_deg="117.673" j4_deg="146.454" j5_deg="-44.637" j6_deg="122.237"/>
+      <pose frame="workpiece" x_mm="-35.25" y_mm="-84.75" z_mm="10" a_deg="156.375" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="16.104" j2_deg="-32.565" j3_deg="58.802" j4_deg="-7.873" j5_deg="86.562" j6_deg="-8.467"/>
       </pose>
     </point>
     <point name="C_aux2">
-      <pose frame="workpiece" x_mm="-50.94" y_mm="-93.81" z_mm="10" a_deg="105" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="flip">
-        <joints_hint j1_deg="27.995" j2_deg="-46.065" j3_deg="84.388" j4_deg="162.149" j5_deg="-68.792" j6_deg="142.011"/>
+      <pose frame="workpiece" x_mm="-60" y_mm="-95" z_mm="10" a_deg="111.375" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="29.819" j2_deg="-47.324" j3_deg="87.446" j4_deg="-20.089" j5_deg="66.895" j6_deg="-31.085"/>
       </pose>
     </point>
     <point name="C_end">
-      <pose frame="workpiece" x_mm="-29.69" y_mm="-77.5" z_mm="10" a_deg="150" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="flip">
-        <joints_hint j1_deg="14.224" j2_deg="-32.604" j3_deg="58.288" j4_deg="173.891" j5_deg="-86.555" j6_deg="165.791"/>
+      <pose frame="workpiece" x_mm="-84.75" y_mm="-84.75" z_mm="10" a_deg="66.375" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="37.43" j2_deg="-66.219" j3_deg="121.598" j4_deg="-37.569" j5_deg="41.854" j6_deg="-49.229"/>
       </pose>
     </point>
     <point name="C_retract">
-      <pose frame="workpiece" x_mm="7.05" y_mm="-98.71" z_mm="52.43" a_deg="150" b_deg="-45" c_deg="180" shoulder="front" elbow="up" wrist="flip">
-        <joints_hint j1_deg="15.008" j2_deg="-27.663" j3_deg="42.558" j4_deg="174.15" j5_deg="-97.362" j6_deg="165.4"/>
+      <pose frame="workpiece" x_mm="-106.93" y_mm="-121.66" z_mm="51.78" a_deg="66.375" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="42.517" j2_deg="-69.886" j3_deg="119.043" j4_deg="-32.528" j5_deg="48.732" j6_deg="-50.664"/>
+      </pose>
+    </point>
+    <point name="C_lift">
+      <pose frame="workpiece" x_mm="-106.93" y_mm="-121.66" z_mm="200" a_deg="66.375" b_deg="-45.626" c_deg="174.716" shoulder="front" elbow="up" wrist="noflip">
+        <joints_hint j1_deg="42.517" j2_deg="-80.969" j3_deg="109.334" j4_deg="-26.056" j5_deg="66.942" j6_deg="-62.637"/>
       </pose>
     </point>
   </points>
@@ -98,8 +123,10 @@
     <wait time_s="0.5"/>
     <set_output signal="gas_on" value="false"/>
     <lin to="L_retract" speed_mm_s="150" zone_mm="10" tool="torch"/>
+    <lin to="L_lift" speed_mm_s="250" zone_mm="20" tool="torch"/>
     <comment>fillet seam right of the web</comment>
-    <ptp to="R_approach" velocity_percent="60" zone_mm="20" tool="torch"/>
+    <ptp to="R_above" velocity_percent="60" zone_mm="20" tool="torch"/>
+    <lin to="R_approach" speed_mm_s="250" zone_mm="10" tool="torch"/>
     <lin to="R_start" speed_mm_s="150" tool="torch"/>
     <set_output signal="gas_on" value="true"/>
     <wait time_s="0.3"/>
@@ -110,8 +137,10 @@
     <wait time_s="0.5"/>
     <set_output signal="gas_on" value="false"/>
     <lin to="R_retract" speed_mm_s="150" zone_mm="10" tool="torch"/>
-    <comment>pipe stub, the half away from the web: two arcs of 90 deg</comment>
-    <ptp to="C_approach" velocity_percent="60" zone_mm="20" tool="torch"/>
+    <lin to="R_lift" speed_mm_s="250" zone_mm="20" tool="torch"/>
+    <comment>pipe stub, the half away from the robot and the web: two arcs of 90 deg</comment>
+    <ptp to="C_above" velocity_percent="60" zone_mm="20" tool="torch"/>
+    <lin to="C_approach" speed_mm_s="250" zone_mm="10" tool="torch"/>
     <lin to="C_start" speed_mm_s="150" tool="torch"/>
     <set_output signal="gas_on" value="true"/>
     <wait time_s="0.3"/>
@@ -123,6 +152,7 @@
     <wait time_s="0.5"/>
     <set_output signal="gas_on" value="false"/>
     <lin to="C_retract" speed_mm_s="150" zone_mm="10" tool="torch"/>
+    <lin to="C_lift" speed_mm_s="250" zone_mm="20" tool="torch"/>
     <ptp to="home" velocity_percent="100" tool="torch"/>
   </instructions>
 </program>
