@@ -26,7 +26,10 @@ def test_flange_of_the_link_tree_matches_fk(name):
 def test_markers_sit_on_the_taught_points(weld_doc):
     doc = weld_doc
     markers = target_markers(doc.cell, doc.program, doc.placement, doc.robot)
-    assert len(markers) == 17  # 15 moves, two of them CIRCs with an auxiliary point
+    from olp.program.instructions import MOVES, targets_of
+
+    moves = [ins for ins in doc.program.instructions if isinstance(ins, MOVES)]
+    assert len(markers) == sum(len(targets_of(ins)) for ins in moves)  # a CIRC adds its auxiliary point
     start = next(m for m in markers if m.label == "L_start")
     point = doc.program.points["L_start"]
     assert start.instruction == 6 and start.zone is None

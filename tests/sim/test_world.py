@@ -95,7 +95,7 @@ def test_a_gripped_part_moves_with_the_flange_and_stays_where_released():
 def test_closest_names_bodies_and_links():
     cell, _ = demo("collision_demo")
     with World(cell) as world:
-        world.set_joints(np.radians([0, 30, 0, 0, 30, 0]))  # reaching into the pillar
+        world.set_joints(np.radians([-90, 30, 0, 0, 30, 0]))  # reaching into the pillar (the base is turned 90 deg)
         hits = [p for p in world.closest(0.0) if p.distance < 0]
     assert any(p.pair.bodies == ("r1", "pillar") and p.pair.links[0].startswith("link_") for p in hits)
 
