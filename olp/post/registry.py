@@ -50,6 +50,8 @@ def plugins() -> dict[str, PluginRef]:
     found = {name: PluginRef(name, target, "built-in") for name, target in BUILTIN.items()}
     for ep in entry_points(group=GROUP):
         dist = getattr(ep, "dist", None)
+        if dist is not None and dist.name == "olp" and ep.value == BUILTIN.get(ep.name):
+            continue  # olp's own registration of a built-in: another package may still override it
         origin = f"entry point ({dist.name})" if dist is not None else "entry point"
         found[ep.name] = PluginRef(ep.name, ep.value, origin)
     return dict(sorted(found.items()))
