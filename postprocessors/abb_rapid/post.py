@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from olp.post.api import ExportOptions, ImportResult, Issue, PostProcessor, PostResult
-from olp.post.solve import configuration_changes, solve_program
+from olp.post.api import ImportResult
+from olp.post.solved import SolvingPostProcessor
 from postprocessors.abb_rapid.check import check_program, flag_warnings
 from postprocessors.abb_rapid.language import CODEC
 from postprocessors.abb_rapid.settings import SETTINGS
@@ -11,7 +11,7 @@ from postprocessors.abb_rapid.templates import TEMPLATES
 from postprocessors.abb_rapid.writer import ENCODING, RapidWriter
 
 
-class AbbRapidPost(PostProcessor):
+class AbbRapidPost(SolvingPostProcessor):
     name = "abb_rapid"
     vendor = "ABB"
     language = "RAPID"
@@ -23,21 +23,10 @@ class AbbRapidPost(PostProcessor):
     newline = "\r\n"
     templates = TEMPLATES
     settings = SETTINGS
-
-    def check(self, program, cell, options: ExportOptions | None = None) -> list[Issue]:
-        from olp.robot.library import load_robot
-
-        options = self.resolve_options(options)
-        robot = load_robot(cell.robot(program.robot).model)
-        return check_program(program, cell, options, robot)
-
-    def export(self, program, cell, options: ExportOptions | None = None, *, trajectory=None) -> PostResult:
-        options = self.resolve_options(options)
-        issues = self.check(program, cell, options)
-        solution = solve_program(program, cell, CODEC, trajectory=trajectory)
-        issues += solution.issues + configuration_changes(program, solution) + flag_warnings(program, solution)
-        files, main = RapidWriter(program, cell, options, solution, issues).files()
-        return PostResult(self.name, files, main, issues, self.encoding, self.newline, solution)
+    codec = CODEC
+    writer = RapidWriter
+    program_checks = staticmethod(check_program)
+    flag_checks = staticmethod(flag_warnings)
 
     def import_(self, source, *, cell=None, main: str | None = None) -> ImportResult:
         from postprocessors.abb_rapid.reader import read_rapid
