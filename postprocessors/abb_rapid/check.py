@@ -8,6 +8,7 @@ from functools import singledispatch
 import numpy as np
 
 from olp.post.api import Issue
+from olp.post.checking import CheckContext
 from olp.program.instructions import Circ, Gripper, Lin, Ptp, SetOutput, Spline, WaitInput
 from olp.program.targets import CartesianTarget, JointTarget
 from olp.program.validate import label
@@ -15,7 +16,7 @@ from olp.program.validate import label
 
 def check_program(program, cell, options, robot) -> list[Issue]:
     issues: list[Issue] = []
-    ctx = _Context(program, cell, options, issues)
+    ctx = CheckContext(program, cell, options, issues)
     if robot.controller.language.upper() != "RAPID":
         issues.append(Issue("warning", "vendor", f"the cell's robot {robot.controller.display_name} is "
                             f"programmed in {robot.controller.language}, not RAPID; writing RAPID anyway"))
@@ -44,25 +45,8 @@ def check_program(program, cell, options, robot) -> list[Issue]:
     return issues
 
 
-class _Context:
-    def __init__(self, program, cell, options, issues) -> None:
-        self.program, self.cell, self.options, self.issues = program, cell, options, issues
-        self.seen: set = set()
-
-    def add(self, severity, kind, message, index=None, once=None) -> None:
-        if once is not None:
-            if once in self.seen:
-                return
-            self.seen.add(once)
-        source = None if index is None else getattr(self.program.instructions[index], "source", None)
-        self.issues.append(Issue(severity, kind, message, index, source))
-
-    def where(self, i) -> str:
-        return label(self.program, i)
-
-
 @singledispatch
-def _check(ins, i, ctx: _Context) -> None:
+def _check(ins, i, ctx: CheckContext) -> None:
     pass
 
 
@@ -75,7 +59,7 @@ def _(ins, i, ctx) -> None:
                 "(setting ptp_zone_full)", i)
 
 
-def _check_path(ins, i, ctx: _Context) -> None:
+def _check_path(ins, i, ctx: CheckContext) -> None:
     targets = ctx.program.resolved_targets(ins)
     if any(isinstance(t, JointTarget) for t in targets):
         ctx.add("info", "converted", f"{ctx.where(i)}: a joint target on a path move is written as the "

@@ -8,6 +8,7 @@ import numpy as np
 
 from olp.cell.model import FLANGE, WORLD
 from olp.post.api import Issue
+from olp.post.checking import CheckContext
 from olp.program.instructions import (
     MOVES, Circ, Comment, Gripper, Lin, Ptp, SetOutput, Spline, Wait, WaitInput,
 )
@@ -19,7 +20,7 @@ STOPS_ADVANCE = (SetOutput, Wait, WaitInput)  # without CONTINUE these stop the 
 
 def check_program(program, cell, options, robot) -> list[Issue]:
     issues: list[Issue] = []
-    ctx = _Context(program, cell, options, issues)
+    ctx = CheckContext(program, cell, options, issues)
     if robot.controller.language.upper() != "KRL":
         issues.append(Issue("warning", "vendor", f"the cell's robot {robot.controller.display_name} is "
                             f"programmed in {robot.controller.language}, not KRL; writing KRL anyway"))
@@ -43,26 +44,8 @@ def check_program(program, cell, options, robot) -> list[Issue]:
     return issues
 
 
-class _Context:
-    def __init__(self, program, cell, options, issues) -> None:
-        self.program, self.cell, self.options, self.issues = program, cell, options, issues
-        self.settings = options.settings
-        self.seen: set = set()
-
-    def add(self, severity, kind, message, index=None, once=None) -> None:
-        if once is not None:
-            if once in self.seen:
-                return
-            self.seen.add(once)
-        source = None if index is None else getattr(self.program.instructions[index], "source", None)
-        self.issues.append(Issue(severity, kind, message, index, source))
-
-    def where(self, i) -> str:
-        return label(self.program, i)
-
-
 @singledispatch
-def _check(ins, i, ctx: _Context) -> None:
+def _check(ins, i, ctx: CheckContext) -> None:
     pass
 
 
@@ -71,7 +54,7 @@ def _(ins, i, ctx) -> None:
     pass
 
 
-def _check_move(ins, i, ctx: _Context) -> None:
+def _check_move(ins, i, ctx: CheckContext) -> None:
     if ins.tool != FLANGE:
         number = ctx.cell.tool(ins.tool).number
         limit = int(ctx.settings["tool_data_max"])
@@ -92,7 +75,7 @@ def _(ins, i, ctx) -> None:
     _check_move(ins, i, ctx)
 
 
-def _check_path(ins, i, ctx: _Context) -> None:
+def _check_path(ins, i, ctx: CheckContext) -> None:
     _check_move(ins, i, ctx)
     top = float(ctx.settings["cp_speed_max"])
     if ins.speed > top:
