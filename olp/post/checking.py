@@ -24,3 +24,16 @@ class CheckContext:
 
     def where(self, i) -> str:
         return label(self.program, i)
+
+    def path_targets(self, ins, i, point_type: str, frame_rule: str) -> None:
+        """A path move's points: joint targets are written as the Cartesian `point_type` the robot
+        reaches there, and all points in the frame of the last one (`frame_rule` says how)."""
+        from olp.program.targets import CartesianTarget, JointTarget
+
+        targets = self.program.resolved_targets(ins)
+        if any(isinstance(t, JointTarget) for t in targets):
+            self.add("info", "converted", f"{self.where(i)}: a joint target on a path move is written as the "
+                     f"{point_type} the robot reaches there", i)
+        if len({t.frame for t in targets if isinstance(t, CartesianTarget)}) > 1:
+            self.add("info", "converted", f"{self.where(i)}: its points lie in different frames; all are "
+                     f"written in {frame_rule}", i)

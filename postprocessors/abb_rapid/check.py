@@ -10,7 +10,6 @@ import numpy as np
 from olp.post.api import Issue
 from olp.post.checking import CheckContext
 from olp.program.instructions import Circ, Gripper, Lin, Ptp, SetOutput, Spline, WaitInput
-from olp.program.targets import CartesianTarget, JointTarget
 from olp.program.validate import label
 
 
@@ -60,14 +59,7 @@ def _(ins, i, ctx) -> None:
 
 
 def _check_path(ins, i, ctx: CheckContext) -> None:
-    targets = ctx.program.resolved_targets(ins)
-    if any(isinstance(t, JointTarget) for t in targets):
-        ctx.add("info", "converted", f"{ctx.where(i)}: a joint target on a path move is written as the "
-                "robtarget the robot reaches there", i)
-    frames = {t.frame for t in targets if isinstance(t, CartesianTarget)}
-    if len(frames) > 1:
-        ctx.add("info", "converted", f"{ctx.where(i)}: its points lie in different frames; all are written in "
-                "the work object of its last point", i)
+    ctx.path_targets(ins, i, "robtarget", "the work object of its last point")
 
 
 @_check.register(Lin)

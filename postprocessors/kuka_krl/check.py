@@ -12,7 +12,7 @@ from olp.post.checking import CheckContext
 from olp.program.instructions import (
     MOVES, Circ, Comment, Gripper, Lin, Ptp, SetOutput, Spline, Wait, WaitInput,
 )
-from olp.program.targets import CartesianTarget, JointTarget
+from olp.program.targets import CartesianTarget
 from olp.program.validate import label
 
 STOPS_ADVANCE = (SetOutput, Wait, WaitInput)  # without CONTINUE these stop the advance run
@@ -85,14 +85,7 @@ def _check_path(ins, i, ctx: CheckContext) -> None:
         ctx.add("warning", "uncertain-syntax", f"{ctx.where(i)}: orientation 'joint' is written as $ORI_TYPE = "
                 f"{ctx.settings['joint_orientation']}, which not every KSS accepts for LIN/CIRC", i,
                 once="joint-ori")
-    targets = ctx.program.resolved_targets(ins)
-    if any(isinstance(t, JointTarget) for t in targets):
-        ctx.add("info", "converted", f"{ctx.where(i)}: a joint target on a path move is written as the "
-                "E6POS the robot reaches there", i)
-    frames = {t.frame for t in targets if isinstance(t, CartesianTarget)}
-    if len(frames) > 1:
-        ctx.add("info", "converted", f"{ctx.where(i)}: its points lie in different frames; all are written in "
-                "the frame of its last point (a KRL motion has one base)", i)
+    ctx.path_targets(ins, i, "E6POS", "the frame of its last point (a KRL motion has one base)")
 
 
 @_check.register(Lin)
