@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
 
 from olp.cli import main
 from tests.robot.test_urdf_errors import GOOD

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from olp.geometry import Pose
 from olp.robot import ik_opw
