@@ -172,15 +172,25 @@ class Robot:
         return encode_flags(self.branch(q), self.to_controller_deg(q))
 
     def _matches(self, q, want) -> bool:
+        """Does q have the configuration `want`? An axis within FLAG_TOL_DEG of a flag boundary
+        (0 deg for KUKA T, a multiple of 90 deg for ABB cf) matches both sides: a point written to a
+        file and read back lands there up to rounding."""
         if want is None:
             return True
         if isinstance(want, Branch):
             return self.branch(q) == want
         flags = self.config_flags(q)
+        axes = self.to_controller_deg(q)
         if isinstance(want, KukaStatusTurn):
-            return flags.kuka.s & 7 == want.s & 7 and flags.kuka.t & 63 == want.t & 63
+            if flags.kuka.s & 7 != want.s & 7:
+                return False
+            return all(abs(a) < FLAG_TOL_DEG or bool((want.t >> i) & 1) == (a < 0.0)
+                       for i, a in enumerate(axes[:6]))
         if isinstance(want, AbbConfData):
-            return flags.abb == want
+            if flags.abb.cfx != want.cfx:
+                return False
+            return all(_quadrant_matches(axes[i], quadrant)
+                       for i, quadrant in ((0, want.cf1), (3, want.cf4), (5, want.cf6)))
         raise TypeError(f"cannot match a configuration of type {type(want).__name__}")
 
     # -- inverse kinematics -------------------------------------------------------------------
@@ -269,6 +279,14 @@ class Robot:
         jac = self.jacobian(q)
         manipulability = float(np.sqrt(max(np.linalg.det(jac @ jac.T), 0.0)))
         return SingularityMeasures(wrist, shoulder, elbow, manipulability)
+
+
+FLAG_TOL_DEG = 1e-6
+
+
+def _quadrant_matches(axis_deg: float, quadrant: int) -> bool:
+    low, high = 90.0 * quadrant, 90.0 * (quadrant + 1)
+    return low - FLAG_TOL_DEG <= axis_deg < high + FLAG_TOL_DEG
 
 
 def axis_rotation_vec(axis, angle, vector) -> np.ndarray:

@@ -84,3 +84,19 @@ def test_singularity_measures():
     assert stretched.elbow == pytest.approx(0, abs=1e-9) and stretched.nearest() == "elbow"
     ok = robot.singularity(robot.from_controller_deg([0, -90, 90, 0, 45, 0]))
     assert ok.nearest() is None and ok.manipulability > 0
+
+
+def test_flags_match_across_a_boundary_within_rounding():
+    robot = load_robot(KR6)
+    q = robot.from_controller_deg([0, -90, 90, 0, 45, 0])
+    pose = robot.fk(q)
+    # A6 at exactly 0: a file may say T bit 5 set or not; both select this solution.
+    for t in (0b000010, 0b100010, 0b100011 & 0b111110):
+        result = robot.ik(pose, flags=KukaStatusTurn(2, t))
+        assert any(np.max(np.abs(s - q)) < 1e-9 for s in result.solutions), t
+    abb = load_robot("abb_irb120")
+    q = abb.from_controller_deg([90, 0, 0, 0, 30, 0])
+    for cf1 in (0, 1):
+        result = abb.ik(abb.fk(q), flags=AbbConfData(cf1, 0, 0, 0))
+        assert any(np.max(np.abs(s - q)) < 1e-9 for s in result.solutions), cf1
+    assert not abb.ik(abb.fk(q), flags=AbbConfData(2, 0, 0, 0))
