@@ -8,6 +8,13 @@ factor (program duration / CPU time of the check) of both, and whether the sweep
 the 4 ms check found (and where it found more). Goal: full check >= 200x faster than real time,
 no missed contact.
 
+Two figures for the full check, because olp.sim keeps per-process caches (the convex pieces of
+each mesh file, hull files of compound shapes, idle physics clients): "first" is the first check
+of the program in this process (cold caches for its meshes; for the first program also the
+imports), "warm" the best of --repeat checks after it, as the GUI re-checking an edited program
+or a test suite calling assert_program_ok many times sees it. The goal is judged on the warm
+figure; the first one is printed beside it.
+
     .venv/bin/python bench/check.py [--repeat N]
 """
 
@@ -78,9 +85,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    print(f"{'program':<36} {'duration':>9} {'samples':>8} | {'full check':>10} {'samples/s':>10} "
-          f"{'x real time':>11} | {'4 ms check':>10} {'x real time':>11} | {'ratio':>6}  contacts")
-    worst = float("inf")
+    print(f"{'program':<36} {'duration':>9} {'samples':>8} | {'first':>8} {'x real':>7} | "
+          f"{'warm':>8} {'samples/s':>10} {'x real time':>11} | {'4 ms check':>10} {'x real time':>11} | "
+          f"{'ratio':>6}  contacts")
+    worst = worst_first = float("inf")
     for cell_name, program_name in DEMOS.items():
         cell = load_cell(REPO / "cells" / cell_name)
         program = load_program(REPO / "cells" / cell_name / "programs" / f"{program_name}.xml", cell)
@@ -95,7 +103,7 @@ def main() -> None:
             program = dataclasses.replace(program, instructions=program.instructions[:index])
             label = f"{label}[:{index}]"
             path, _ = plan_path(program, cell)
-        check_path(cell, program, path)  # warm the caches (meshes, imports)
+        first, _ = best(lambda: check_path(cell, program, path), 1)  # cold: fills the caches
         seconds, report = best(lambda: check_path(cell, program, path), args.repeat)
         baseline, reference = best(lambda: fixed_step_contacts(cell, program, path, 0.002), 1)
         found = {(f"{i.bodies[0]}/{i.links[0]}" if i.links[0] else i.bodies[0],
@@ -107,13 +115,17 @@ def main() -> None:
             verdict += f", {len(found - reference)} pair(s) only the sweep saw"
         duration = path.duration
         worst = min(worst, duration / seconds)
-        print(f"{label:<36} {duration:8.2f}s {len(path.t):8d} | {seconds * 1e3:8.1f}ms "
+        worst_first = min(worst_first, duration / first)
+        print(f"{label:<36} {duration:8.2f}s {len(path.t):8d} | {first * 1e3:6.1f}ms {duration / first:6.0f}x | "
+              f"{seconds * 1e3:6.1f}ms "
               f"{len(path.t) / seconds:10.0f} {duration / seconds:10.0f}x | {baseline * 1e3:8.0f}ms "
               f"{duration / baseline:10.1f}x | {baseline / seconds:5.0f}x  {verdict}")
         print(f"{'':<36} sweep: {report.stats['states']} states, {report.stats['queries']} distance "
               f"queries; {len(found)} colliding pairs")
     if worst < float("inf"):
-        print(f"slowest full check: {worst:.0f}x faster than real time (goal: 200x)")
+        print(f"slowest full check, warm (best of {args.repeat}; the goal is judged on this): "
+              f"{worst:.0f}x faster than real time (goal: 200x)")
+        print(f"slowest full check, first in the process (cold caches): {worst_first:.0f}x")
 
 
 if __name__ == "__main__":

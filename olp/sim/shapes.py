@@ -43,7 +43,7 @@ def shape_pieces(shape, mesh_file: Path | None = None, *, moving: bool) -> tuple
     if isinstance(shape, Cylinder):
         return [Piece(_prism(shape.radius, shape.length))], 0
     if isinstance(shape, Sphere):
-        return [Piece(_ball(shape.radius))], 0
+        return [Piece(_ball(float(shape.radius)))], 0
     if isinstance(shape, Mesh):
         if mesh_file is None:
             raise ValueError("a mesh shape needs its file path")
@@ -58,16 +58,43 @@ def _prism(radius: float, length: float) -> np.ndarray:
     return np.vstack([np.c_[ring, np.full(ROUND_SIDES, z)] for z in (-length / 2, length / 2)])
 
 
+@lru_cache(maxsize=64)
 def _ball(radius: float) -> np.ndarray:
     import trimesh
 
     ball = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
     inner = np.min(np.abs(np.einsum("ij,ij->i", ball.face_normals, ball.triangles[:, 0])))
-    return ball.vertices * (radius / inner)
+    vertices = ball.vertices * (radius / inner)
+    vertices.flags.writeable = False  # shared by every caller (cached)
+    return vertices
+
+
+def mesh_pieces(path: str, scale: float, moving: bool) -> tuple[list[Piece], int]:
+    """The pieces of a mesh file, cached per process by resolved path, modification time, size,
+    scale and `moving`: a World built again (the GUI re-checks, test suites check many times) does
+    not split the file again, and an edited file is split afresh. Callers must not change the
+    arrays (they are shared; marked read-only)."""
+    resolved = Path(path).resolve()
+    try:
+        stat = resolved.stat()
+        stamp = (stat.st_mtime_ns, stat.st_size)
+    except OSError:  # let the loader raise its own error
+        stamp = (None, None)
+    pieces, concave = _mesh_pieces(str(resolved), *stamp, float(scale), bool(moving))
+    return list(pieces), concave
 
 
 @lru_cache(maxsize=64)
-def mesh_pieces(path: str, scale: float, moving: bool) -> tuple[list[Piece], int]:
+def _mesh_pieces(path: str, mtime_ns, size, scale: float, moving: bool) -> tuple[tuple[Piece, ...], int]:
+    pieces, concave = _split_mesh(path, scale, moving)
+    for piece in pieces:
+        piece.vertices.flags.writeable = False
+        if piece.faces is not None:
+            piece.faces.flags.writeable = False
+    return tuple(pieces), concave
+
+
+def _split_mesh(path: str, scale: float, moving: bool) -> tuple[list[Piece], int]:
     mesh = load_mesh(path, scale)
     pieces, concave = [], 0
     for solid in split_solids(mesh.vertices, mesh.faces):

@@ -86,9 +86,8 @@ class World:
 
         self.cell = cell
         self.p = import_pybullet()
-        with native_output_silenced():  # PyBullet's banner must not reach a report on stdout
-            self.client = self.p.connect(self.p.DIRECT)
         self.visuals = visuals
+        self.client = _take_client(self.p, visuals)
         self.notes: list[str] = []
         self.members: list[Member] = []
         self.gripped: dict[str, Pose] = {}  # part -> its pose in the flange frame
@@ -97,7 +96,6 @@ class World:
         self._home_overlaps: frozenset = frozenset()
         self._tcp_offsets: dict = {}
         self._pieces: dict[str, list[Piece]] = {}
-        self._folder: str | None = None  # hull files of compound shapes, removed by close()
         self._boxes: dict = {}  # (uid, index, segment) -> axis-aligned box (lo, hi)
         self._spheres: dict = {}  # tool or part -> bounding sphere (centre in its frame, radius)
         try:
@@ -127,10 +125,7 @@ class World:
     def close(self) -> None:
         client, self.client = getattr(self, "client", None), None
         if client is not None:
-            self.p.disconnect(client)
-        folder, self._folder = getattr(self, "_folder", None), None
-        if folder is not None:
-            shutil.rmtree(folder, ignore_errors=True)
+            _give_back_client(self.p, client, getattr(self, "visuals", True))
 
     def __enter__(self) -> World:
         return self
@@ -215,10 +210,7 @@ class World:
         if len(convex) == 1:
             shapes.append(collision_shape(p, c, convex[0]))
         elif convex:
-            if self._folder is None:
-                self._folder = tempfile.mkdtemp(prefix="olp-sim-")
-            path = os.path.join(self._folder, f"{name}.obj")
-            write_hulls_obj(path, [piece.vertices for piece in convex])
+            path = _hulls_file([piece.vertices for piece in convex])
             with native_output_silenced():  # the OBJ reader may print
                 shapes.append(p.createCollisionShape(p.GEOM_MESH, fileName=path, physicsClientId=c))
         shapes += [collision_shape(p, c, piece) for piece in pieces if not piece.convex]
@@ -469,6 +461,65 @@ def pb_pose(pose: Pose) -> tuple[tuple, tuple]:
     """A Pose as PyBullet's (position, quaternion x y z w)."""
     w, x, y, z = pose.quaternion
     return tuple(pose.position), (x, y, z, w)
+
+
+# -- caches shared by the Worlds of a process -----------------------------------------------------
+# Building a World again (the GUI re-checks after every edit, test suites check many times in one
+# process) should not pay again for what does not change: starting a physics client and writing
+# the hull files of compound shapes. Nothing here changes what a World contains.
+
+_IDLE_CLIENTS: list[tuple[int, int]] = []  # (process id, client) of closed non-visual Worlds
+_MAX_IDLE_CLIENTS = 4
+_HULL_FILES: dict[bytes, str] = {}  # digest of the hull point clouds -> OBJ file
+_HULL_FOLDER: list[str] = []  # the process's folder of hull files, removed at exit
+
+
+def _take_client(p, visuals: bool) -> int:
+    """A DIRECT client with an empty world: an idle one of this process if there is one."""
+    pid = os.getpid()
+    while not visuals and _IDLE_CLIENTS:
+        owner, client = _IDLE_CLIENTS.pop()
+        if owner == pid and p.isConnected(physicsClientId=client):
+            return client
+    with native_output_silenced():  # PyBullet's banner must not reach a report on stdout
+        return p.connect(p.DIRECT)
+
+
+def _give_back_client(p, client: int, visuals: bool) -> None:
+    """Empty the client's world and keep it for the next World, or disconnect it."""
+    if not visuals and len(_IDLE_CLIENTS) < _MAX_IDLE_CLIENTS and p.isConnected(physicsClientId=client):
+        try:
+            p.resetSimulation(physicsClientId=client)  # every body and shape gone
+        except Exception:
+            pass
+        else:
+            _IDLE_CLIENTS.append((os.getpid(), client))
+            return
+    p.disconnect(client)
+
+
+def _hulls_file(clouds) -> str:
+    """The OBJ file of these hull point clouds (written once per process and content)."""
+    import hashlib
+
+    digest = hashlib.blake2b(digest_size=20)
+    for points in clouds:
+        points = np.ascontiguousarray(points, dtype=float)
+        digest.update(np.int64(len(points)).tobytes())
+        digest.update(points.tobytes())
+    key = digest.digest()
+    path = _HULL_FILES.get(key)
+    if path is None or not os.path.exists(path):
+        if not _HULL_FOLDER or not os.path.isdir(_HULL_FOLDER[0]):
+            import atexit
+
+            folder = tempfile.mkdtemp(prefix="olp-sim-")
+            atexit.register(shutil.rmtree, folder, True)
+            _HULL_FOLDER[:] = [folder]
+        path = os.path.join(_HULL_FOLDER[0], f"{key.hex()}.obj")
+        write_hulls_obj(path, clouds)
+        _HULL_FILES[key] = path
+    return path
 
 
 def write_hulls_obj(path: str, clouds) -> None:
