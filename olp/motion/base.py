@@ -14,11 +14,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import PPoly
 
-from olp.geometry import matrix_to_quat, quat_slerp, quat_to_matrix
-from olp.geometry.rotations import axis_angle_to_matrix
+from olp.geometry import matrix_to_quat
+from olp.geometry.rotations import quat_canonical, quat_conjugate, quat_multiply, quat_normalize
 from olp.motion.curves import joined_spline
 from olp.motion.errors import ConfigurationChange, MotionWarning, NoIkSolution, ZeroLengthMove
-from olp.motion.kinematics import flange_poses, tcp_jacobian
+from olp.motion.kinematics import flange_poses, tcp_jacobian_one
 from olp.motion.options import MotionOptions
 from olp.motion.tracking import follow_path
 
@@ -115,8 +115,7 @@ class MovePath:
 
     def _joint_rate(self, u: float, robot) -> np.ndarray:
         q = self.q_at(np.array([u]))
-        _, jac = tcp_jacobian(robot.chain, q, self.tool)
-        jac = jac[0]
+        _, jac = tcp_jacobian_one(robot.chain, q[0], self.tool)
         h = 1e-6
         lo, hi = max(u - h, 0.0), min(u + h, 1.0)
         ends = self.geometry.matrices(np.array([lo, hi]))
@@ -185,14 +184,38 @@ class Orientation:
         else:
             rel = self.r_start.T @ self.r_end
             self.angle = float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
+        self._rodrigues = self._fold()
+
+    def _fold(self):
+        """R(u) = A + sin(u t) B + (1 - cos(u t)) C with constant A, B, C, t (Rodrigues about a
+        fixed axis): the slerp (about the relative rotation's axis, in the start frame) or the
+        turn (about the world axis), without quaternions per call. None: a constant orientation."""
+        if self.mode == "constant":
+            if self.turn_axis is None or self.turn_angle == 0.0:
+                return None
+            axis, total, before = np.asarray(self.turn_axis, float), float(self.turn_angle), False
+        else:  # the relative quaternion as quat_slerp takes it: shortest path, angle 2 h <= pi
+            rel = quat_canonical(quat_normalize(quat_multiply(quat_conjugate(quat_normalize(self.q_start)),
+                                                              quat_normalize(self.q_end))))
+            v = rel[1:]
+            half = math.atan2(float(np.linalg.norm(v)), float(rel[0]))
+            if half < 1e-12:
+                return None
+            axis, total, before = v, 2.0 * half, True
+        x, y, z = axis / np.linalg.norm(axis)
+        k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+        r = self.r_start
+        if before:  # r_start @ R_axis(angle)
+            return r, r @ k, r @ k @ k, total
+        return r, k @ r, k @ k @ r, total
 
     def __call__(self, u) -> np.ndarray:
         u = np.atleast_1d(np.asarray(u, dtype=float))
-        if self.mode == "constant":
-            if self.turn_axis is None or self.turn_angle == 0.0:
-                return np.broadcast_to(self.r_start, (len(u), 3, 3)).copy()
-            return axis_angle_to_matrix(self.turn_axis, u * self.turn_angle) @ self.r_start
-        return quat_to_matrix(quat_slerp(self.q_start, self.q_end, u))
+        if self._rodrigues is None:
+            return np.broadcast_to(self.r_start, (len(u), 3, 3)).copy()
+        a, b, c, total = self._rodrigues
+        angle = u * total
+        return a + np.sin(angle)[:, None, None] * b + (1.0 - np.cos(angle))[:, None, None] * c
 
 
 class MoveGenerator:

@@ -7,6 +7,8 @@ without a Python loop per sample. The measures mirror `Robot.singularity`.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -23,6 +25,10 @@ class _Prepared:
             k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
             self.steps.append((fixed[:3, 3].copy(), f @ joint.axis, joint.type == "prismatic", f, f @ k, f @ k @ k))
         self.end_rot, self.end_pos = chain.end[:3, :3].copy(), chain.end[:3, 3].copy()
+        # the three Rodrigues terms stacked: F_i R_i(q) = (1, sin q, 1 - cos q) @ stacked, as 3x3
+        self.stacked = [np.stack([a0, a1, a2]).reshape(3, 9) for _, _, _, a0, a1, a2 in self.steps]
+        self.revolute = np.array([j.type != "prismatic" for j in chain.joints])
+        self.all_revolute = bool(self.revolute.all())
 
 
 _PREPARED: dict[int, _Prepared] = {}
@@ -40,27 +46,63 @@ def joint_frames(chain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
     q = np.asarray(q, dtype=float)
     prep = _prepared(chain)
     n_samples = q.shape[0]
-    rot = np.tile(np.eye(3), (n_samples, 1, 1))
-    pos = np.zeros((n_samples, 3))
+    # every joint's own turn F_i R_i(q) for all samples at once: (1, sin, 1 - cos) @ (A0, A1, A2)
+    coef = np.stack([np.ones_like(q), np.sin(q), 1.0 - np.cos(q)], axis=2)  # (N, n, 3)
+    rot, pos = None, np.zeros((n_samples, 3))
     origins = np.empty((n_samples, chain.dof, 3))
     axes = np.empty((n_samples, chain.dof, 3))
-    sin, one_minus_cos = np.sin(q)[:, :, None, None], (1.0 - np.cos(q))[:, :, None, None]
-    for i, (offset, axis, prismatic, a0, a1, a2) in enumerate(prep.steps):
-        rows = rot.reshape(-1, 3)  # (N, 3, 3) @ constant 3x3 as one (3N, 3) product: far faster
-        pos = pos + rot @ offset
-        origins[:, i] = pos
-        axes[:, i] = rot @ axis
-        if prismatic:
-            rot = (rows @ a0).reshape(n_samples, 3, 3)
-            pos = pos + axes[:, i] * q[:, i : i + 1]
+    for i, (offset, axis, prismatic, a0, _, _) in enumerate(prep.steps):
+        local = np.broadcast_to(a0, (n_samples, 3, 3)) if prismatic else (coef[:, i] @ prep.stacked[i]).reshape(
+            n_samples, 3, 3)
+        if rot is None:  # the first joint: the base frame so far
+            pos = pos + offset
+            axes[:, i] = axis
+            rot = local.copy()
         else:
-            rot = ((rows @ a0).reshape(n_samples, 3, 3) + sin[:, i] * (rows @ a1).reshape(n_samples, 3, 3)
-                   + one_minus_cos[:, i] * (rows @ a2).reshape(n_samples, 3, 3))
+            pos = pos + rot @ offset
+            axes[:, i] = rot @ axis
+            rot = rot @ local
+        origins[:, i] = pos
+        if prismatic:
+            pos = pos + axes[:, i] * q[:, i : i + 1]
     flange = np.zeros((n_samples, 4, 4))
     flange[:, :3, :3] = rot @ prep.end_rot
     flange[:, :3, 3] = pos + rot @ prep.end_pos
     flange[:, 3, 3] = 1.0
     return origins, axes, flange
+
+
+def tcp_jacobian_one(chain, q: np.ndarray, tool: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """TCP pose (4, 4) and Jacobian (6, n) for one joint vector: `tcp_jacobian` without the batch
+    overhead, for sequential solves along a path."""
+    prep = _prepared(chain)
+    rot, pos = np.eye(3), np.zeros(3)
+    n = chain.dof
+    origins, axes = np.empty((n, 3)), np.empty((n, 3))
+    for i, (offset, axis, prismatic, a0, a1, a2) in enumerate(prep.steps):
+        pos = pos + rot @ offset
+        origins[i] = pos
+        axes[i] = rot @ axis
+        if prismatic:
+            rot = rot @ a0
+            pos = pos + axes[i] * q[i]
+        else:
+            rot = rot @ (a0 + math.sin(q[i]) * a1 + (1.0 - math.cos(q[i])) * a2)
+    flange = np.eye(4)
+    flange[:3, :3] = rot @ prep.end_rot
+    flange[:3, 3] = pos + rot @ prep.end_pos
+    tcp = flange @ tool
+    d = tcp[:3, 3] - origins
+    jac = np.empty((6, n))
+    jac[0] = axes[:, 1] * d[:, 2] - axes[:, 2] * d[:, 1]  # axis x (TCP - origin), rows v then w
+    jac[1] = axes[:, 2] * d[:, 0] - axes[:, 0] * d[:, 2]
+    jac[2] = axes[:, 0] * d[:, 1] - axes[:, 1] * d[:, 0]
+    jac[3:] = axes.T
+    if not prep.all_revolute:
+        prismatic = ~prep.revolute
+        jac[:3, prismatic] = axes[prismatic].T
+        jac[3:, prismatic] = 0.0
+    return tcp, jac
 
 
 def flange_poses(chain, q: np.ndarray) -> np.ndarray:
@@ -78,7 +120,7 @@ def tcp_jacobian(chain, q: np.ndarray, tool: np.ndarray) -> tuple[np.ndarray, np
     """TCP poses (N, 4, 4) and geometric Jacobians (N, 6, n) of the TCP point (rows v, w)."""
     origins, axes, flange = joint_frames(chain, q)
     tcp = flange @ tool
-    revolute = np.array([j.type != "prismatic" for j in chain.joints])
+    revolute = _prepared(chain).revolute
     linear = np.where(revolute[None, :, None], _cross(axes, tcp[:, None, :3, 3] - origins), axes)
     angular = axes * revolute[None, :, None]
     return tcp, np.concatenate([linear, angular], axis=2).transpose(0, 2, 1)

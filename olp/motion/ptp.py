@@ -16,6 +16,9 @@ import numpy as np
 from olp.motion.base import MIN_SAMPLES, MoveGenerator, MoveLimits, MovePath, MoveRequest, ResolvedTarget
 from olp.motion.errors import JointLimitViolated, NoIkSolution, ZeroLengthMove
 from olp.motion.kinematics import flange_poses
+from olp.robot.ik_numeric import pose_error
+
+IK_TOL = 1e-10  # m and rad: the numeric solver's default tolerance (olp.robot.ik_numeric.solve_dls)
 
 
 def target_joints(robot, target: ResolvedTarget, tool: np.ndarray, q_start: np.ndarray) -> np.ndarray:
@@ -37,6 +40,8 @@ def target_joints(robot, target: ResolvedTarget, tool: np.ndarray, q_start: np.n
         branch = robot.branch(hint)
     near = hint if hint is not None else q_start
     flange = target.tcp @ np.linalg.inv(tool)
+    if _hint_solves(robot, hint, flange, branch, target.flags):
+        return hint.copy()
     result = robot.ik(flange, near=near, branch=branch, flags=target.flags)
     if not result:
         wanted = "" if branch is None else f" in configuration {branch.shoulder}/{branch.elbow}/{branch.wrist}"
@@ -44,6 +49,21 @@ def target_joints(robot, target: ResolvedTarget, tool: np.ndarray, q_start: np.n
         raise NoIkSolution(f"the target cannot be reached{wanted}: {result.reason}", fraction=1.0,
                            hint="move the point into the workspace or allow another configuration")
     return result.best
+
+
+def _hint_solves(robot, hint, flange, branch, flags) -> bool:
+    """Numeric IK: taught joints that already put the flange on the pose (to the solver's own
+    tolerance), within the limits and on the wanted branch, are the answer `robot.ik(near=hint)`
+    gives (its walk from them stops at once, and nothing is nearer); the walk from home it would
+    also run is skipped. Closed-form arms are cheap to solve and keep `robot.ik`."""
+    if hint is None or robot.opw is not None or flags is not None or hint.shape != (robot.dof,):
+        return False
+    if np.any(hint < robot.lower) or np.any(hint > robot.upper):
+        return False
+    err = pose_error(robot.chain.fk(hint), flange)
+    if not (np.linalg.norm(err[:3]) < IK_TOL and np.linalg.norm(err[3:]) < IK_TOL):
+        return False
+    return branch is None or robot.branch(hint) == branch
 
 
 class JointLine:

@@ -23,7 +23,7 @@ from olp.motion.errors import (
     NoIkSolution,
     SingularityOnPath,
 )
-from olp.motion.kinematics import singularity_measures, tcp_jacobian
+from olp.motion.kinematics import singularity_measures, tcp_jacobian, tcp_jacobian_one
 
 NEWTON_TOL = 1e-10  # m and rad: the accuracy the closed form gives, so both routes agree
 NODE_STRIDE = 8  # samples between sequentially solved nodes (samples are a few mm apart)
@@ -156,6 +156,44 @@ def _rotation_error(m: np.ndarray) -> np.ndarray:
     return v * scale[:, None]
 
 
+NODE_SECOND_STEP = 1e-2  # rad: a node's first Newton step longer than this gets a second one
+
+
+def _node_newton(chain, target, tool, q, wrist, iterations=2):
+    """`_newton` for one sample, unbatched (the sequential nodes): the same damped, clipped
+    steps; it stops after the first step unless that step was longer than NODE_SECOND_STEP."""
+    q = q.copy()
+    free = chain.dof if wrist is None else 3
+    eye = np.eye(3 if wrist is not None else 6)
+    for _ in range(iterations):
+        if wrist is not None:
+            q[3:] = wrist
+        tcp, jac = tcp_jacobian_one(chain, q, tool)
+        err = target[:3, 3] - tcp[:3, 3]
+        if wrist is None:
+            err = np.concatenate([err, _rotation_error_one(target[:3, :3] @ tcp[:3, :3].T)])
+        else:
+            jac = jac[:3, :free]
+        step = jac.T @ np.linalg.solve(jac @ jac.T + 1e-12 * eye, err)
+        norm = math.sqrt(float(step @ step))
+        if norm > 0.5:
+            step *= 0.5 / norm
+        q[:free] += step
+        if norm <= NODE_SECOND_STEP:
+            break
+    if wrist is not None:
+        q[3:] = wrist
+    return q
+
+
+def _rotation_error_one(m: np.ndarray) -> np.ndarray:
+    """`_rotation_error` of one matrix (3, 3)."""
+    v = 0.5 * np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+    sin = math.sqrt(float(v @ v))
+    angle = math.atan2(sin, 0.5 * (m[0, 0] + m[1, 1] + m[2, 2] - 1.0))
+    return v * (angle / sin) if sin > 1e-12 else v
+
+
 def _follow_newton(robot, tcp, tool, q_start, wrist):
     chain = robot.chain
     n = len(tcp)
@@ -163,10 +201,10 @@ def _follow_newton(robot, tcp, tool, q_start, wrist):
     q_nodes, prev, before = [], q_start, None
     for k in nodes:
         guess = prev if before is None else prev + (prev - before)  # straight-line predictor
-        w = None if wrist is None else wrist[k : k + 1]
-        # nodes only seed the batch below (which checks every sample): two steps will do
-        solved, _ = _newton(chain, tcp[k : k + 1], tool, guess[None].copy(), w, 2, check_last=False)
-        before, prev = prev, solved[0]
+        w = None if wrist is None else wrist[k]
+        # nodes only seed the batch below (which checks every sample): one step from the
+        # predictor will do, a second one where the first had far to go
+        before, prev = prev, _node_newton(chain, tcp[k], tool, guess, w)
         q_nodes.append(prev)
     q_nodes = np.array(q_nodes)
     idx = np.arange(n)
