@@ -74,6 +74,20 @@ def _call(function, *args, **options):
     return function(*args, **{k: v for k, v in options.items() if k in accepted})
 
 
+def cycle_start(program, cell):
+    """Where the cycle starts, as `olp check` sees it (the first PTP's target), so the window shows
+    the same cycle time as the checks; None (the robot's home) when the checks are not installed."""
+    start_joints, _ = _lookup("olp.sim.checks", "start_joints")
+    if start_joints is None:
+        return None
+    from olp.errors import OlpError
+
+    try:
+        return start_joints(program, cell)
+    except (OlpError, ValueError, KeyError, LookupError):
+        return None
+
+
 def plan(snap: Snapshot, override: float = 1.0) -> PlanResult:
     """Plan the snapshot's program; without olp.motion, a labelled preview."""
     from olp.errors import OlpError
@@ -89,7 +103,8 @@ def plan(snap: Snapshot, override: float = 1.0) -> PlanResult:
 
             trajectory, result.preview = preview(snap), True
         else:
-            trajectory = _call(planner, snap.program, snap.cell, override=override)
+            trajectory = _call(planner, snap.program, snap.cell, override=override,
+                               start=cycle_start(snap.program, snap.cell))
         result.timeline = Timeline(trajectory, snap, preview=result.preview)
         result.warnings = result.timeline.warnings
     except OlpError as err:
@@ -115,7 +130,7 @@ def _plan_up_to_error(planner, snap: Snapshot, override: float, result: PlanResu
     if not head.moves():
         return
     try:
-        trajectory = _call(planner, head, snap.cell, override=override)
+        trajectory = _call(planner, head, snap.cell, override=override, start=cycle_start(head, snap.cell))
         partial = Snapshot(snap.cell, head, snap.placement, snap.robot, snap.version)
         result.timeline = Timeline(trajectory, partial)
         result.partial = True
