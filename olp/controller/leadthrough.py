@@ -1,0 +1,352 @@
+"""Lead-through (hand-guiding): the operator pushes the TCP and the robot yields (issue 9).
+
+An admittance law per Cartesian direction turns the user's wrench at the TCP (force N, torque
+N m, world axes) into a twist (m/s, rad/s, world axes, at the TCP):
+
+    M dv/dt + D v + K x = P w        (M, D, K diagonal 6-vectors, x the offset from the anchor)
+
+integrated semi-implicitly every control cycle. P projects onto the directions the mode allows
+(free, translation, rotation, one axis, a plane, floating); the other directions are held at the
+pose the guiding started from (a small closed-loop correction, so the TCP does not creep off the
+axis through the linearisation). The twist goes to joint velocities through the Jacobian with
+damped least squares; near a singularity (small singular value) the damping grows and the speed
+is scaled down. Each step is then scaled so no joint passes its software limit and neither the
+TCP nor the flange exceeds the T1 speed, and the controller's `MotionGuard` refuses any step
+deeper into a singularity or a collision margin: the robot stops there (the user can pull it back
+out). With no wrench the velocity decays through the damping and is then exactly zero: the arm
+is gravity-compensated and passive, it stays where it was released.
+
+    lt = LeadThrough(ctl, mode="axis", axis=(1, 0, 0), frame="world")
+    lt.apply_wrench((20, 0, 0), (0, 0, 0), 1.0)     # push 20 N along x for 1 s, then let go
+    lt.step(0.5)                                    # let it settle
+
+Guiding is allowed only in T1 with the enabling switch held in the middle; otherwise nothing
+moves and the reason goes to the controller's message list (code "refused").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from olp.controller.guard import Verdict
+from olp.controller.jog import CAP_MARGIN, CYCLE
+from olp.controller.state import Mode
+from olp.geometry import matrix_to_rotvec
+
+MODES = ("free", "translation", "rotation", "axis", "plane", "floating")
+FRAMES = ("world", "robot", "base", "tool")
+DEFAULT_MASS = (10.0, 10.0, 10.0, 0.2, 0.2, 0.2)  # kg, kg m^2
+DEFAULT_DAMPING = (100.0, 100.0, 100.0, 2.0, 2.0, 2.0)  # N s/m, N m s/rad
+DEFAULT_FLOATING_STIFFNESS = (2000.0, 2000.0, 2000.0, 50.0, 50.0, 50.0)  # N/m, N m/rad
+HOLD_GAIN = 20.0  # 1/s: how fast the held directions are pulled back to the anchor
+REST_TWIST = 1e-6  # m/s (rad/s) under which a released arm is at rest
+REST_OFFSET = 1e-9  # m (rad) of held-direction error ignored at rest
+SINGULAR_SIGMA = 0.05  # smallest singular value under which damping and slow-down begin
+MAX_DAMPING = 0.05  # lambda at a singularity (damped least squares)
+MIN_SCALE = 0.05  # speed scale at a singularity
+
+
+def _vec6(value, name) -> np.ndarray:
+    v = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy()
+    if not np.all(np.isfinite(v)) or np.any(v < 0):
+        raise ValueError(f"{name} must be six non-negative numbers")
+    return v
+
+
+def _unit(v, name) -> np.ndarray:
+    v = np.asarray(v, dtype=float).reshape(3)
+    n = float(np.linalg.norm(v))
+    if not n > 1e-12:
+        raise ValueError(f"{name} must be a non-zero 3-vector")
+    return v / n
+
+
+@dataclass(frozen=True)
+class StepResult:
+    moved: bool
+    verdict: object = None  # olp.controller.guard.Verdict that stopped the motion, if any
+    scale: float = 1.0  # how much of the commanded step was taken
+
+
+class LeadThrough:
+    """Hand-guiding for one `VirtualController`.
+
+    mode: 'free', 'translation', 'rotation', 'axis' (along `axis`), 'plane' (normal `normal`),
+    'floating' (all directions, springs of `stiffness` back to the anchor; make some small or
+    zero to float in them). `frame` ('world', 'robot', 'base' = the controller's active base,
+    'tool') is the frame `axis` / `normal` are given in. mass, damping, stiffness: 6-vectors
+    (x y z rx ry rz) or scalars."""
+
+    def __init__(self, controller, mode: str = "free", *, mass=DEFAULT_MASS, damping=DEFAULT_DAMPING,
+                 stiffness=None, axis=(1.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), frame: str = "world") -> None:
+        self.ctl = controller
+        self.mass = _vec6(mass, "mass")
+        if np.any(self.mass <= 0):
+            raise ValueError("mass must be positive")
+        self.damping = _vec6(damping, "damping")
+        self.stiffness = _vec6(DEFAULT_FLOATING_STIFFNESS if stiffness is None and mode == "floating"
+                               else (0.0 if stiffness is None else stiffness), "stiffness")
+        self.force = np.zeros(3)
+        self.torque = np.zeros(3)
+        self.twist = np.zeros(6)
+        self.anchor: np.ndarray | None = None  # TCP pose (world 4x4) the guiding started from
+        self.stopped_by = None  # the last Verdict that stopped the motion
+        self._looked = None
+        self._refused: str | None = None  # the refusal last posted
+        self._last_q: np.ndarray | None = None  # the joints the last cycle left the robot at
+        self._last = None  # (tool, base) of the last cycle
+        self.set_mode(mode, axis=axis, normal=normal, frame=frame)
+
+    # -- set-up -----------------------------------------------------------------------------
+
+    def set_mode(self, mode: str, *, axis=None, normal=None, frame: str | None = None) -> None:
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, not {mode!r}")
+        frame = frame or getattr(self, "frame", "world")
+        if frame not in FRAMES:
+            raise ValueError(f"frame must be one of {FRAMES}, not {frame!r}")
+        self.mode, self.frame = mode, frame
+        if axis is not None:
+            self.axis = _unit(axis, "axis")
+        if normal is not None:
+            self.normal = _unit(normal, "normal")
+        self.twist = np.zeros(6)
+        self.anchor = None
+
+    def _frame_rotation(self) -> np.ndarray:
+        ctl = self.ctl
+        if self.frame == "world":
+            return np.eye(3)
+        if self.frame == "robot":
+            return ctl.placement.base.rotation
+        if self.frame == "base":
+            return ctl.cell.frame_pose(ctl.base).rotation
+        return ctl.tcp_world.rotation
+
+    def projection(self) -> np.ndarray:
+        """6x6 projection onto the twist directions the mode lets move (world axes)."""
+        p = np.zeros((6, 6))
+        if self.mode in ("free", "floating"):
+            return np.eye(6)
+        if self.mode == "translation":
+            p[:3, :3] = np.eye(3)
+        elif self.mode == "rotation":
+            p[3:, 3:] = np.eye(3)
+        elif self.mode == "axis":
+            d = self._frame_rotation() @ self.axis
+            p[:3, :3] = np.outer(d, d)
+        elif self.mode == "plane":
+            n = self._frame_rotation() @ self.normal
+            p[:3, :3] = np.eye(3) - np.outer(n, n)
+        return p
+
+    # -- the user ------------------------------------------------------------------------------
+
+    def refusal(self) -> str | None:
+        """Why guiding is not possible now, or None."""
+        safety = self.ctl.safety
+        if safety.mode is not Mode.T1:
+            return f"Lead-through only in T1 (mode {safety.mode.value})"
+        why = safety.motion_refusal()
+        if why is not None:
+            return why
+        if self.ctl.jogger.active or self.ctl.executor.active:
+            return "Robot moving: stop jogging or the program before guiding"
+        return None
+
+    def _refuse(self, why: str) -> None:
+        self.twist = np.zeros(6)
+        self.anchor = None
+        if self._refused != why:
+            self.ctl._post("refused", why, "warning")
+            self.ctl._flush()
+        self._refused = why
+
+    def push(self, force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0)) -> bool:
+        """Hold this wrench at the TCP (world axes) until `release()`. False if refused."""
+        self.force = np.asarray(force, dtype=float).reshape(3).copy()
+        self.torque = np.asarray(torque, dtype=float).reshape(3).copy()
+        why = self.refusal()
+        if why is not None:
+            self._refuse(why)
+            return False
+        return True
+
+    def release(self) -> None:
+        """Let go: the wrench is zero, the arm coasts out through the damping and stays."""
+        self.force = np.zeros(3)
+        self.torque = np.zeros(3)
+
+    def apply_wrench(self, force, torque=(0.0, 0.0, 0.0), duration: float | None = None) -> bool:
+        """Push with `force` (N) and `torque` (N m) for `duration` s, stepping the controller,
+        then let go; with duration None the wrench is held (call `step` and `release`)."""
+        ok = self.push(force, torque)
+        if duration is not None:
+            self.step(duration)
+            self.release()
+        return ok
+
+    @property
+    def at_rest(self) -> bool:
+        return not np.any(np.abs(self.twist) > REST_TWIST)
+
+    # -- the control cycle ---------------------------------------------------------------------
+
+    def step(self, dt: float = CYCLE) -> int:
+        """Run the control cycles `dt` holds (the controller's clock and `cycled` advance)."""
+        n = round(dt / self.ctl.dt)
+        for _ in range(max(n, 0)):
+            self.cycle()
+        return n
+
+    def cycle(self) -> StepResult:
+        """One control cycle: admittance, Jacobian, limits, guard, commit, controller step."""
+        ctl = self.ctl
+        result = StepResult(False)
+        why = self.refusal()
+        pushing = bool(np.any(self.force) or np.any(self.torque))
+        if why is not None:
+            if pushing or not self.at_rest:
+                self._refuse(why)
+            self.twist = np.zeros(6)
+            self.anchor = None
+        else:
+            self._refused = None
+            result = self._move()
+        ctl.step(ctl.dt)
+        return result
+
+    def _tcp(self, q) -> np.ndarray:
+        ctl = self.ctl
+        return ctl.placement.base.matrix @ ctl.robot.fk_matrix(q) @ ctl.cell.tool(ctl.tool).tcp.matrix
+
+    def _move(self) -> StepResult:
+        ctl = self.ctl
+        dt = ctl.dt
+        q = ctl.q.copy()
+        tcp = self._tcp(q)
+        if self._last != (ctl.tool, ctl.base) or self._last_q is None or not np.array_equal(self._last_q, q):
+            self.anchor = None  # moved by something else (jogging, a program) or another tool
+        if self.anchor is None:
+            self.anchor = tcp.copy()
+            ctl._ensure_world()
+            self._looked = None
+        proj = self.projection()
+        offset = np.concatenate([tcp[:3, 3] - self.anchor[:3, 3],
+                                 matrix_to_rotvec(tcp[:3, :3] @ self.anchor[:3, :3].T)])
+        wrench = proj @ np.concatenate([self.force, self.torque])
+        spring = proj @ (self.stiffness * offset) if self.mode == "floating" else np.zeros(6)
+        # semi-implicit Euler of M dv/dt = w - K x - D v
+        v = (self.mass * self.twist + dt * (wrench - spring)) / (self.mass + dt * self.damping)
+        v = proj @ v
+        if not np.any(wrench) and not np.any(np.abs(spring) > 1e-9) and not np.any(np.abs(v) > REST_TWIST):
+            v = np.zeros(6)
+        self.twist = v
+        hold = np.eye(6) - proj
+        correction = -HOLD_GAIN * (hold @ offset)
+        if not np.any(np.abs(hold @ offset) > REST_OFFSET):
+            correction = np.zeros(6)
+        command = v + correction
+        self._last_q, self._last = q, (ctl.tool, ctl.base)
+        if not np.any(command):
+            return StepResult(False)
+        dq, sing_scale = self._joint_velocity(q, tcp, command)
+        step = dq * dt * sing_scale
+        scale = sing_scale
+        limit_scale, blocking_axis = self._limit_scale(q, step)
+        step = step * limit_scale
+        q_next = q + step
+        speed_scale = self._speed_scale(q, q_next)
+        if speed_scale < 1.0:
+            step = step * speed_scale
+            q_next = q + step
+            self.twist = self.twist * speed_scale  # the virtual velocity saturates at the cap
+        scale *= limit_scale * min(speed_scale, 1.0)
+        verdict = self._check(q, q_next)
+        if verdict is None and blocking_axis is not None:
+            i, upper = blocking_axis
+            label = ctl.guard._upper_label[i] if upper else ctl.guard._lower_label[i]
+            verdict = Verdict("limit", f"Software limit switch {label}")
+            moved = self._commit(q_next) if np.any(step) else False
+            self._stop(verdict)
+            return StepResult(moved, verdict, scale)
+        if verdict is not None:
+            self._stop(verdict)
+            return StepResult(False, verdict, 0.0)
+        moved = self._commit(q_next)
+        if moved:
+            self.stopped_by = None
+        return StepResult(moved, None, scale)
+
+    def _commit(self, q_next) -> bool:
+        moved = self.ctl._commit(q_next)
+        self._last_q = self.ctl.q.copy()
+        self._last = (self.ctl.tool, self.ctl.base)
+        if not moved and not np.array_equal(q_next, self.ctl.q):  # speed monitoring objected
+            self.twist = np.zeros(6)
+        return moved
+
+    def _stop(self, verdict) -> None:
+        """Stop on the spot (the admittance has no stored energy to bleed off)."""
+        self.twist = np.zeros(6)
+        if self.stopped_by is None or self.stopped_by.text != verdict.text:
+            self.ctl._post(verdict.code, verdict.text, "warning")
+        self.stopped_by = verdict
+
+    def _joint_velocity(self, q, tcp, twist) -> tuple[np.ndarray, float]:
+        """Joint velocities for a TCP twist (world), by damped least squares, and the speed scale
+        near singularities."""
+        ctl = self.ctl
+        rb = ctl.placement.base.rotation
+        v, w = rb.T @ twist[:3], rb.T @ twist[3:]
+        flange = ctl.robot.fk_matrix(q)
+        lever = rb.T @ (tcp[:3, 3] - ctl.placement.base.matrix[:3, 3]) - flange[:3, 3]
+        xi = np.concatenate([v - np.cross(w, lever), w])  # the flange's twist, robot base axes
+        jac = ctl.robot.jacobian(q)
+        sigma = np.linalg.svd(jac, compute_uv=False)
+        smallest = float(sigma[-1]) if len(sigma) >= 6 else 0.0
+        ratio = min(smallest / SINGULAR_SIGMA, 1.0)
+        lam2 = (1.0 - ratio ** 2) * MAX_DAMPING ** 2
+        dq = jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(6), xi)
+        return dq, max(ratio, MIN_SCALE)
+
+    def _limit_scale(self, q, step) -> tuple[float, tuple[int, bool] | None]:
+        """The fraction of `step` that keeps every joint inside its software limits, and the
+        (axis, at the upper limit) that would cross first."""
+        robot, margin = self.ctl.robot, self.ctl.guard.options.joint_margin
+        lo, hi = robot.lower + margin, robot.upper - margin
+        scale, axis = 1.0, None
+        for i, s in enumerate(step):
+            if s > 0 and q[i] + s > hi[i]:
+                room = max(hi[i] - q[i], 0.0)
+            elif s < 0 and q[i] + s < lo[i]:
+                room = max(q[i] - lo[i], 0.0)
+            else:
+                continue
+            f = room / abs(s)
+            if f < scale:
+                scale, axis = f, (i, bool(s > 0))
+        return scale, axis
+
+    def _speed_scale(self, q, q_next) -> float:
+        """Fraction of the step that keeps the monitored points (TCP, flange) under the T1 cap."""
+        cap = self.ctl.safety.speed_limit
+        if cap is None:
+            return 1.0
+        pts = self.ctl._points
+        moved = float(np.linalg.norm(pts.points(q_next) - pts.points(q), axis=1).max())
+        allowed = CAP_MARGIN * cap * self.ctl.dt
+        return 1.0 if moved <= allowed else allowed / moved
+
+    def _check(self, q, q_next):
+        """The guard's verdict on going from q to q_next (singularities, collisions)."""
+        guard = self.ctl.guard
+        if self._looked is None or not np.array_equal(self._looked.q, q):
+            self._looked = guard.assess(q, singular=True)
+        after = guard.assess(q_next, singular=True)
+        verdict = guard.verdict(self._looked, after)
+        if verdict is None:
+            self._looked = after
+        return verdict
