@@ -71,7 +71,7 @@ class OpwGeometry:
 
     @property
     def beta_diff(self) -> float:
-        return float(np.angle(self.forearm) - np.angle(self.upper_arm))
+        return math.atan2(self.forearm.imag, self.forearm.real) - math.atan2(self.upper_arm.imag, self.upper_arm.real)
 
     @property
     def elbow_stretched(self) -> float:
@@ -188,6 +188,7 @@ def _solve(geo: "OpwGeometry", rot, pos, q4_hint, xp):
     l2, l3 = geo.upper_arm_length, geo.forearm_length
     sx, sz = geo.shoulder.real, geo.shoulder.imag
     ux, uz, fx, fz = geo.upper_arm.real, geo.upper_arm.imag, geo.forearm.real, geo.forearm.imag
+    beta_diff, s1, s2, s3, sigma = geo.beta_diff, geo.s1, geo.s2, geo.s3, geo.sigma
     hint_c, hint_s = cos(q4_hint), sin(q4_hint)
     pi = math.pi
     index = 0
@@ -195,7 +196,7 @@ def _solve(geo: "OpwGeometry", rot, pos, q4_hint, xp):
         r = shoulder_sign * radius
         # (cx, cy) = Rz(phi) (r, b): the arm plane's angle phi without calling atan2 twice.
         cphi, sphi = (cx * r + cy * b) * inv_rho2, (cy * r - cx * b) * inv_rho2
-        q1 = geo.s1 * atan2(sphi, cphi)
+        q1 = s1 * atan2(sphi, cphi)
         px, pz = r - sx, cz - sz
         p2 = px * px + pz * pz
         cos_elbow = (p2 - l2 * l2 - l3 * l3) / (2.0 * l2 * l3)
@@ -206,12 +207,12 @@ def _solve(geo: "OpwGeometry", rot, pos, q4_hint, xp):
         k00, k10, k20 = cphi * h00 + sphi * h10, -sphi * h00 + cphi * h10, h20
         k02, k12, k22 = cphi * h02 + sphi * h12, -sphi * h02 + cphi * h12, h22
         for elbow_sign in (-1.0, 1.0):
-            v = wrap(elbow_sign * elbow - geo.beta_diff)
+            v = wrap(elbow_sign * elbow - beta_diff)
             cv, sv = cos(v), sin(v)
             # e = upper arm + e^{iv} forearm has the length of p; u rotates e onto p.
             ex, ez = ux + cv * fx - sv * fz, uz + sv * fx + cv * fz
             cu, su = (px * ex + pz * ez) * inv_p2, (pz * ex - px * ez) * inv_p2
-            q2, q3 = -geo.s2 * atan2(su, cu), -geo.s3 * v
+            q2, q3 = -s2 * atan2(su, cu), -s3 * v
             # Ry(-theta) with theta = s2 q2 + s3 q3 = -(u + v), then W = G Ry(-theta) K.
             ct, st = cu * cv - su * sv, su * cv + cu * sv
             m00, m10, m20 = ct * k00 + st * k20, k10, -st * k00 + ct * k20
@@ -230,7 +231,7 @@ def _solve(geo: "OpwGeometry", rot, pos, q4_hint, xp):
             c4, s4 = where(singular, hint_c, w02 * inv5), where(singular, hint_s, w12 * inv5)
             q4 = where(singular, q4_hint, atan2(w12, w02))
             # q6 from the residual Ry(-q5) Rz(-q4) W keeps FK(IK) exact near the singularity.
-            q6 = geo.sigma * atan2(-s4 * w00 + c4 * w10, w22 * (c4 * w00 + s4 * w10) - sin5 * w20)
+            q6 = sigma * atan2(-s4 * w00 + c4 * w10, w22 * (c4 * w00 + s4 * w10) - sin5 * w20)
             yield index, (q1, q2, q3, q4, q5, q6), ok
             # The flipped wrist: q4 + pi, -q5, q6 + pi.
             q4f = where(singular, q4_hint, q4 - pi * sign(q4 + 1e-300))
