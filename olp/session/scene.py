@@ -113,7 +113,9 @@ def tcp_world(cell: Cell, placement: RobotPlacement, robot, target, tool: Tool) 
 
 def flange_in_base(cell: Cell, placement: RobotPlacement, target: CartesianTarget, tool: Tool) -> Pose:
     """The flange pose in the robot base for a Cartesian TCP target (what IK solves)."""
-    return placement.base.inv() @ cell.frame_pose(target.frame) @ target.pose @ tool.tcp.inv()
+    from olp.sim.reach import tool0_target
+
+    return Pose.from_matrix(tool0_target(cell, placement, target, tool.name))
 
 
 @dataclass(frozen=True)
