@@ -1,21 +1,14 @@
 """Running the program: the program pointer, BCO, step forward and backward, run, stop, resume.
 
-Motion is planned by olp.motion in windows that start and end at rest: in motion-step mode one
-motion (its zone dropped, as the controllers do in single step), in GO mode up to the next exact
-stop. A plan is played along its time axis tau at a path rate (fraction of programmed speed):
-the rate follows the override with a ramp, is cut so no sample of TCP or flange exceeds the T1
-limit, and brakes to a standstill where a step ends. Playing tau backwards retraces the path.
+A planned window (olp.controller.window: the Plan, planned from where the robot stands) is played
+along its time axis tau at a path rate (fraction of programmed speed): the rate follows the override
+with a ramp, is cut so no sample of TCP or flange exceeds the T1 limit, and brakes to a standstill
+where a step ends. Playing tau backwards retraces the path. Stops brake the path rate
+(olp.controller.path_brake).
 
 BCO (block coincidence): after the pointer is moved, or when the robot is not where the program
-left it, the first start drives to the end point of the motion at the pointer (its own motion
-type, a PTP if a straight line is impossible) at most at T1 speed; "BCO reached" ends it.
-
-Stops brake on the path: the path rate (not the joints) is braked by a one-dimensional ruckig
-profile whose acceleration and jerk limits are those that keep every axis within its limits at
-the current point of the path (`brake_limits`). STOP 2 (STOP key, start released) brakes with
-the motion's normal ramp: the axes' limits times the move's acceleration (PTP) and the move's
-TCP path acceleration (LIN, CIRC, spline: the planner's default unless programmed); STOP 1
-(`brake`) brakes as hard as the axes allow: their limits times a brake factor, no TCP limit.
+left it, the first start drives to the end point of the motion at the pointer at most at T1 speed;
+"BCO reached" ends it.
 """
 
 from __future__ import annotations
@@ -24,88 +17,17 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from ruckig import ControlInterface, InputParameter, OutputParameter, Result, Ruckig
 
-from olp.controller.speed import chord_speeds
+from olp.controller.path_brake import PathBrake
 from olp.controller.state import T1_SPEED_LIMIT
-from olp.controller.stepping import STEP_KINDS, window_end
+from olp.controller.stepping import STEP_KINDS
+from olp.controller.window import Plan, WindowPlanner
 from olp.errors import OlpError
-from olp.motion import MotionOptions, TargetResolver, plan_instructions
-from olp.program.instructions import MOVES, Lin, Ptp, Wait, WaitInput, targets_of
-from olp.program.targets import JointTarget
 
 RATE_ACCELERATION = 3.0  # 1/s: how fast the path rate may change (STOP ramp: 1 -> 0 in 0.33 s)
-RATE_REST = 1e-9  # path rate below which a braking plan stands
 CAP_MARGIN = 0.98  # program runs aim this far under the speed cap
-AT_REST = 1e-3  # rad/s (joint speed norm): the plan stands still here, the rate may jump
-ON_PATH_POSITION = 1e-4  # m
-ON_PATH_ANGLE = 2e-4  # rad
-ON_PATH_JOINTS = 1e-4  # rad
 EPS_TAU = 1e-9
 MAX_HISTORY = 200
-
-
-@dataclass
-class Plan:
-    """A planned window of the program, played along tau (s at 100 % programmed speed)."""
-
-    kind: str  # "bco" or "program"
-    t: np.ndarray
-    q: np.ndarray
-    instruction: np.ndarray  # program line of each sample
-    segments: list  # (line, start, end) of the motion lines
-    events: list  # (time, line, kind, item)
-    speed: np.ndarray  # (N-1,) fastest of TCP and flange between samples at rate 1 (m/s)
-    joint_speed: np.ndarray  # (N,) |qd| (rad/s) at rate 1
-    origin: int | None  # the line whose end the window starts at
-    last: int  # the last line of the window
-    version: int
-    tau: float = 0.0
-    fired: set = field(default_factory=set)  # events already executed
-    qd: np.ndarray | None = None  # (N, dof) dq/dtau at rate 1 (rad/s): the brakes need them
-    qdd: np.ndarray | None = None  # (N, dof) d2q/dtau2 (rad/s^2)
-    ext: np.ndarray | None = None  # (N, n_ext) the external axes per sample (SI), for a robot with any
-
-    @property
-    def end(self) -> float:
-        return float(self.t[-1])
-
-    def q_at(self, tau: float) -> np.ndarray:
-        return _sample(self.t, self.q, tau)
-
-    def ext_at(self, tau: float) -> np.ndarray | None:
-        """The external axes at tau (None: the plan has none)."""
-        return None if self.ext is None else _sample(self.t, self.ext, tau)
-
-    def derivatives_at(self, tau: float) -> tuple[np.ndarray, np.ndarray]:
-        """dq/dtau and d2q/dtau2 at tau (zeros where the plan has none)."""
-        n = self.q.shape[1]
-        if self.qd is None or len(self.t) < 2:
-            return np.zeros(n), np.zeros(n)
-        t = self.t
-        i = min(max(int(np.searchsorted(t, tau, side="right")) - 1, 0), len(t) - 2)
-        x = min(max((tau - t[i]) / max(t[i + 1] - t[i], 1e-12), 0.0), 1.0)
-        qd = (1.0 - x) * self.qd[i] + x * self.qd[i + 1]
-        qdd = (1.0 - x) * self.qdd[i] + x * self.qdd[i + 1]
-        return qd, qdd
-
-    def line_at(self, tau: float) -> int:
-        i = min(int(np.searchsorted(self.t, tau, side="left")), len(self.t) - 1)
-        return int(self.instruction[i])
-
-    def rest_at(self, tau: float) -> bool:
-        i = min(int(np.searchsorted(self.t, tau, side="left")), len(self.t) - 1)
-        return bool(self.joint_speed[i] < AT_REST)
-
-    def cap_rate(self, a: float, b: float, cap: float) -> float:
-        """The highest rate that keeps both points under `cap` while tau sweeps [a, b]."""
-        if len(self.t) < 2:
-            return math.inf
-        lo, hi = min(a, b), max(a, b)
-        i = max(int(np.searchsorted(self.t, lo, side="right")) - 1, 0)
-        j = min(max(int(np.searchsorted(self.t, hi, side="left")), i + 1), len(self.speed))
-        fastest = float(self.speed[i:j].max()) if j > i else 0.0
-        return math.inf if fastest <= 0.0 else cap / fastest
 
 
 @dataclass
@@ -129,8 +51,7 @@ class Executor:
 
     def __init__(self, context, dt: float, origins=None, external=None) -> None:
         self._context = context
-        self._origins = origins
-        self._external = external or (lambda: np.zeros(0))
+        self._windows = WindowPlanner(context, external or (lambda: np.zeros(0)), origins)
         self.dt = dt
         self.pointer: int | None = 0
         self.bco_pending = True
@@ -146,9 +67,7 @@ class Executor:
         self.braking: int | None = None  # stop category of a stop in progress (1 or 2)
         self.brake_factor = 1.0
         self.outputs: dict[str, bool] = {}
-        self._otg = Ruckig(1, dt)
-        self._otg_in = InputParameter(1)
-        self._otg_out = OutputParameter(1)
+        self._brake = PathBrake(dt)
 
     # -- pointer --------------------------------------------------------------------------------
 
@@ -200,14 +119,15 @@ class Executor:
         if self.pointer is None:
             self.pointer = 0
         plan = self.plan
-        if plan is not None and (plan.version != version or not self._on(plan, q)):
+        if plan is not None and (plan.version != version or not self._windows.on(plan, q)):
             plan, self.history = None, []
         if backward:
             return self._start_backward(plan, q)
         if plan is not None and plan.tau < plan.end - EPS_TAU:
             return self._go(plan, +1, self._forward_stop(plan))
         try:
-            plan = self._next_plan(q)
+            plan = self._windows.next_plan(q, self.pointer, bco=self.bco_pending, step_mode=self.step_mode,
+                                           step_kind=self.step_kind)
         except OlpError as err:
             return f"Planning: {err.message}"
         except (KeyError, ValueError) as err:
@@ -241,7 +161,7 @@ class Executor:
 
     def close(self) -> None:
         """Drop the ruckig objects now (nanobind complains about any still alive at exit)."""
-        self._otg = self._otg_in = self._otg_out = None
+        self._brake.close()
 
     # -- the control cycle --------------------------------------------------------------------------
 
@@ -296,213 +216,15 @@ class Executor:
             outcome.finished = "stopped"
         return outcome
 
-    def brake_limits(self, plan: Plan, tau: float, rate: float, factor: float,
-                     tcp_acceleration: float = math.inf) -> tuple[float, float]:
-        """The path rate's deceleration (1/s) and jerk (1/s^2) that keep every axis within its
-        acceleration and jerk limits (times `factor`) at tau, at this rate, and TCP and flange
-        within `tcp_acceleration` (m/s^2). The axis acceleration is q'' r^2 + q' dr/dt (q' =
-        dq/dtau signed by the direction), so dr/dt may go down to -(A + sign(q') q'' r^2) / |q'|."""
-        robot = self._context()[0]
-        qd, qdd = plan.derivatives_at(tau)
-        g = self.direction * qd
-        lever = np.abs(g)
-        moving = lever > 1e-9
-        if not moving.any():
-            return math.inf, math.inf
-        acc = factor * robot.acceleration_limits[moving]
-        jerk = factor * robot.jerk_limits[moving]
-        room = acc + np.sign(g[moving]) * qdd[moving] * rate * rate
-        deceleration = float(np.min(np.maximum(room, 0.05 * acc) / lever[moving]))
-        if math.isfinite(tcp_acceleration) and len(plan.speed):
-            i = min(max(int(np.searchsorted(plan.t, tau, side="right")) - 1, 0), len(plan.speed) - 1)
-            if plan.speed[i] > 1e-9:
-                deceleration = min(deceleration, tcp_acceleration / float(plan.speed[i]))
-        return deceleration, float(np.min(jerk / lever[moving]))
-
-    def normal_ramp(self, plan: Plan, tau: float) -> tuple[float, float]:
-        """(axis acceleration fraction, TCP path acceleration m/s^2) of the move at tau: what
-        the planner accelerates and brakes that move with."""
-        _, program, *_ = self._context()
-        line = plan.line_at(tau)
-        ins = program.instructions[line] if 0 <= line < len(program.instructions) else None
-        acceleration = getattr(ins, "acceleration", None)
-        if isinstance(ins, Ptp):
-            return (1.0 if acceleration is None else float(acceleration)), math.inf
-        if isinstance(ins, MOVES):
-            return 1.0, MotionOptions().path_acceleration if acceleration is None else float(acceleration)
-        return 1.0, math.inf
-
     def _brake_step(self, plan: Plan, tau: float) -> tuple[float, float]:
         """One cycle of braking the path rate: (new rate, tau advanced in this cycle)."""
-        rate = self.rate
-        if (self.braking or 2) == 1:
-            deceleration, jerk = self.brake_limits(plan, tau, rate, self.brake_factor)
-        else:
-            deceleration, jerk = self.brake_limits(plan, tau, rate, *self.normal_ramp(plan, tau))
-        if rate <= RATE_REST or not math.isfinite(deceleration):
-            return 0.0, 0.0  # the plan stands here: nothing to brake
-        inp, out = self._otg_in, self._otg_out
-        inp.control_interface = ControlInterface.Velocity
-        inp.current_position = [0.0]
-        inp.current_velocity = [rate]
-        inp.current_acceleration = [min(max(self.rate_acceleration, -deceleration), deceleration)]
-        inp.target_velocity = [0.0]
-        inp.target_acceleration = [0.0]
-        inp.max_velocity = [2.0 * rate + 1.0]
-        inp.max_acceleration = [deceleration]
-        inp.max_jerk = [jerk if math.isfinite(jerk) else 1e3 * deceleration / self.dt]
-        result = self._otg.update(inp, out)
-        if result not in (Result.Working, Result.Finished):
-            return 0.0, 0.0  # no profile: stand (never seen; a safe fallback)
-        new_rate = max(float(out.new_velocity[0]), 0.0)
-        advance = max(float(out.new_position[0]), 0.0)
-        if result == Result.Finished or new_rate <= RATE_REST:
-            new_rate = 0.0
-        return new_rate, advance
-
-    # -- planning ---------------------------------------------------------------------------------
-
-    def _next_plan(self, q) -> Plan | str:
-        robot, program, cell, placement, version = self._context()
-        lines = program.instructions
-        here = self.pointer
-        if not self.bco_pending and self._at_end_of(here, q):
-            start = here + 1
-            if start >= len(lines):
-                return "Program end reached"
-            stop = self._window_end(lines, start, here)
-            window = [self._stepped(ins) if self.step_mode else ins for ins in lines[start:stop + 1]]
-            return self._plan(window, start, q, "program", origin=here, last=stop)
-        target = next((i for i in range(here, len(lines)) if isinstance(lines[i], MOVES)), None)
-        if target is None:
-            return "No motion instruction at or after the pointer"
-        return self._bco_plan(lines[target], target, q)
-
-    def _window_end(self, lines, start: int, here: int | None = None) -> int:
-        if self.step_mode:
-            return window_end(self._origins() if self._origins else [], lines, start, here, self.step_kind)
-        for i in range(start, len(lines)):
-            ins = lines[i]
-            if isinstance(ins, MOVES) and (self.step_mode or not _blends(ins)):
-                return i
-            if isinstance(ins, (Wait, WaitInput)) and not self.step_mode:
-                return i
-        return len(lines) - 1
-
-    @staticmethod
-    def _stepped(ins):
-        """Single step drops the zones: every motion ends exactly at its point."""
-        if isinstance(ins, Ptp):
-            return replace(ins, zone=None, zone_fraction=None)
-        if isinstance(ins, MOVES):
-            return replace(ins, zone=None)
-        return ins
-
-    def _bco_plan(self, ins, line: int, q) -> Plan:
-        end = targets_of(ins)[-1]
-        if isinstance(ins, Ptp):
-            moves = [replace(ins, zone=None, zone_fraction=None)]
-        else:
-            moves = [Lin(end, speed=ins.speed, tool=ins.tool, orientation=getattr(ins, "orientation", "slerp"))]
-        try:
-            return self._plan(moves, line, q, "bco", origin=None, last=line)
-        except OlpError:
-            if isinstance(moves[0], Ptp):
-                raise
-            return self._plan([Ptp(end, speed=1.0, tool=ins.tool)], line, q, "bco", origin=None, last=line)
-
-    def _plan(self, instructions, offset: int, q, kind: str, *, origin, last) -> Plan:
-        robot, program, cell, placement, version = self._context()
-        ext = self._external()
-        if len(ext):
-            return self._plan_external(instructions, offset, q, ext, kind, origin=origin, last=last)
-        resolver = self._resolver()
-        traj = plan_instructions(robot, instructions, start=q, resolver=resolver)
-        index = np.where(traj.instruction >= 0, traj.instruction + offset, offset if origin is None else origin)
-        motion_lines = {offset + i for i, ins in enumerate(instructions) if isinstance(ins, MOVES)}
-        segments = [(s.instruction + offset, s.start, s.end) for s in traj.segments
-                    if s.instruction + offset in motion_lines]
-        events = [(e.time, e.instruction + offset, e.kind, e.item) for e in traj.events]
-        flange = np.einsum("ij,njk->nik", placement.base.matrix, robot.fk_batch(traj.q))[:, :3, 3]
-        points = np.stack([traj.tcp[:, :3, 3], flange], axis=1)
-        speed = chord_speeds(points, traj.t) if len(traj.t) > 1 else np.zeros(0)
-        joint_speed = np.linalg.norm(traj.qd, axis=1)
-        return Plan(kind, traj.t - traj.t[0], traj.q, index, segments, events, speed, joint_speed,
-                    origin, last, version, qd=traj.qd, qdd=traj.qdd)
-
-    def _plan_external(self, instructions, offset: int, q, ext, kind: str, *, origin, last) -> Plan:
-        """A window for a robot with external axes: planned with them from where they stand
-        (olp.motion.external: moves that move them coordinated, exact stops at both ends)."""
-        from dataclasses import replace as replaced
-
-        from olp.motion.external import plan_external
-
-        robot, program, cell, placement, version = self._context()
-        window = replaced(program, instructions=list(instructions))
-        traj = plan_external(window, cell, robot, placement, start=q, ext_start=ext)
-        e = np.asarray(traj.ext, dtype=float).reshape(len(traj.t), -1)
-        index = np.where(traj.instruction >= 0, traj.instruction + offset, offset if origin is None else origin)
-        motion_lines = {offset + i for i, ins in enumerate(instructions) if isinstance(ins, MOVES)}
-        segments = [(s.instruction + offset, s.start, s.end) for s in traj.segments
-                    if s.instruction + offset in motion_lines]
-        events = [(ev.time, ev.instruction + offset, ev.kind, ev.item) for ev in traj.events]
-        tree = cell.kinematics()
-        if placement.on is None:
-            bases = np.broadcast_to(placement.base.matrix, (len(traj.t), 4, 4))
-        else:  # the robot rides on its track
-            bases = np.array([tree.robot_base(placement.name, tree.axes_of(placement.name, v)) for v in e])
-        flange = np.einsum("nij,njk->nik", bases, robot.fk_batch(traj.q))[:, :3, 3]
-        points = np.stack([traj.tcp[:, :3, 3], flange], axis=1)
-        speed = chord_speeds(points, traj.t) if len(traj.t) > 1 else np.zeros(0)
-        joint_speed = np.linalg.norm(traj.qd, axis=1)
-        if len(traj.t) > 1:  # standing still means the external axes too
-            joint_speed = joint_speed + np.linalg.norm(np.gradient(e, traj.t, axis=0), axis=1)
-        return Plan(kind, traj.t - traj.t[0], traj.q, index, segments, events, speed, joint_speed,
-                    origin, last, version, qd=traj.qd, qdd=traj.qdd, ext=e)
-
-    def _resolver(self) -> TargetResolver:
-        robot, program, cell, placement, _ = self._context()
-        ext = self._external()
-        if len(ext):
-            from olp.motion.external import resolver_at
-
-            return resolver_at(cell, placement, robot, ext, program.points)
-        return TargetResolver.from_cell(robot, program, cell, placement)
-
-    # -- where the robot is ---------------------------------------------------------------------------
-
-    def _on(self, plan: Plan, q) -> bool:
-        ext = plan.ext_at(plan.tau)
-        if ext is not None and np.max(np.abs(ext - self._external()), initial=0.0) > ON_PATH_JOINTS:
-            return False
-        return bool(np.max(np.abs(plan.q_at(plan.tau) - q)) <= ON_PATH_JOINTS)
-
-    def _at_end_of(self, line: int, q) -> bool:
-        """Does the robot stand where the program is after `line` (the end of its last motion)?"""
         robot, program, *_ = self._context()
-        motion = next((i for i in range(line, -1, -1) if isinstance(program.instructions[i], MOVES)), None)
-        if motion is None:
-            return False
-        ins = program.instructions[motion]
-        target = targets_of(ins)[-1]
-        ext = self._external()
-        if len(ext):  # the external axes must stand where that motion left them too
-            from olp.motion.external import move_external_values
-
-            there = move_external_values(program, self._context()[2], self._context()[3]).get(motion)
-            if there is not None and np.max(np.abs(np.asarray(there) - ext)) > ON_PATH_JOINTS:
-                return False
-        resolver = self._resolver()
-        try:
-            resolved = resolver.resolve(target, resolver.tool(ins.tool))
-        except (KeyError, ValueError):
-            return False
-        if isinstance(program.resolve(target), JointTarget):
-            return bool(np.max(np.abs(resolved.joints - q)) <= ON_PATH_JOINTS)
-        tcp = robot.fk_matrix(q) @ resolver.tool(ins.tool)
-        gap = np.linalg.norm(tcp[:3, 3] - resolved.tcp[:3, 3])
-        turn = np.arccos(np.clip((np.trace(tcp[:3, :3].T @ resolved.tcp[:3, :3]) - 1.0) / 2.0, -1.0, 1.0))
-        return bool(gap <= ON_PATH_POSITION and turn <= ON_PATH_ANGLE)
+        if (self.braking or 2) == 1:
+            deceleration, jerk = self._brake.limits(robot, plan, tau, self.rate, self.direction, self.brake_factor)
+        else:
+            deceleration, jerk = self._brake.limits(robot, plan, tau, self.rate, self.direction,
+                                                    *self._brake.normal_ramp(program, plan, tau))
+        return self._brake.step(self.rate, self.rate_acceleration, deceleration, jerk)
 
     # -- stepping bookkeeping ---------------------------------------------------------------------------
 
@@ -521,7 +243,7 @@ class Executor:
     def _start_backward(self, plan: Plan | None, q) -> str | None:
         if plan is None or plan.tau <= EPS_TAU:
             earlier = self.history[-2] if plan is not None and len(self.history) >= 2 else None
-            if earlier is None or earlier.kind != "program" or not self._on(replace(earlier, tau=earlier.end), q):
+            if earlier is None or earlier.kind != "program" or not self._windows.on(replace(earlier, tau=earlier.end), q):
                 return "Backward motion not possible: start of the executed path"
             self.history.pop()
             plan = self.plan = earlier
@@ -552,16 +274,3 @@ class Executor:
         return "end" if plan.last >= len(program.instructions) - 1 else "window"
 
 
-def _sample(t: np.ndarray, values: np.ndarray, tau: float) -> np.ndarray:
-    """values (N, n) at samples t, linearly interpolated at tau (held beyond the ends)."""
-    if len(t) == 1 or tau <= t[0]:
-        return values[0].copy()
-    if tau >= t[-1]:
-        return values[-1].copy()
-    i = int(np.searchsorted(t, tau, side="right")) - 1
-    x = (tau - t[i]) / (t[i + 1] - t[i])
-    return (1.0 - x) * values[i] + x * values[i + 1]
-
-
-def _blends(ins) -> bool:
-    return ins.zone is not None or getattr(ins, "zone_fraction", None) is not None
