@@ -364,10 +364,23 @@ class Cell:
         frame^-1 @ given_in @ pose (the one place a pose changes frame). Frames on a mechanism
         (positioner, turntable) are where its axes `axes` put them ({mechanism: joint values}, SI;
         the ones not given at their home; `CellTree.axes_of(robot, ext)` turns a robot's external
-        axis values E1.. into this). `tree`: the `kinematics()` tree to use (a caller expressing
-        many poses builds it once; default: built when a frame hangs from a mechanism)."""
-        inverse = self.frame_pose(frame, axes, tree=tree).inv()
-        return inverse @ pose if given_in is None else inverse @ self.frame_pose(given_in, axes, tree=tree) @ pose
+        axis values E1.. into this). A robot's name, as `frame` or `given_in`, is that robot's
+        base, on its track where `axes` put the track: `given_in=robot` takes a TCP of the robot's
+        forward kinematics into a cell frame, `frame=robot` a pose in a cell frame into the robot
+        base (what its inverse kinematics solves). `tree`: the `kinematics()` tree to use (a
+        caller expressing many poses builds it once; default: built when a frame hangs from a
+        mechanism or a robot stands on a track)."""
+        inverse = self._placed(frame, axes, tree).inv()
+        return inverse @ pose if given_in is None else inverse @ self._placed(given_in, axes, tree) @ pose
+
+    def _placed(self, name: str, axes, tree) -> Pose:
+        """Frame, mechanism mount or robot base `name` in world, the mechanisms at `axes`."""
+        robot = next((r for r in self.robots if r.name == name), None)
+        if robot is None:
+            return self.frame_pose(name, axes, tree=tree)
+        if robot.on is None:
+            return robot.base
+        return Pose.from_matrix((tree or self.kinematics()).robot_base(name, axes))
 
     def part_pose(self, name: str) -> Pose:
         """Pose of a part or fixture in world."""

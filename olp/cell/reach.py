@@ -102,11 +102,9 @@ def reach(cell, target, robot: str | None = None, *, tool: str = "tool0", frame:
         values = tree.home_external(placement.name) if ext is None or len(ext) != len(
             tree.external_axes(placement.name)) else np.array(ext.values)
         axes = tree.axes_of(placement.name, values)
-        tcp_in_world = Pose.from_matrix(tree.frame_matrix(frame, axes)) @ pose
-        base = Pose.from_matrix(tree.robot_base(placement.name, axes))
     else:
-        tcp_in_world, base = cell.frame_pose(frame) @ pose, placement.base
-    flange = flange_of(base.inv() @ tcp_in_world, cell.tool(tool).tcp)
+        tree = axes = None
+    flange = flange_of(cell.express(pose, placement.name, frame, axes, tree=tree), cell.tool(tool).tcp)
     near = model.home if near is None or len(near) != model.dof else np.asarray(near, dtype=float)
     found = model.ik(flange, near=near)
     solutions = list(zip(found.solutions, found.branches))
