@@ -34,14 +34,12 @@ def taught_target(ws, q, frame: str, tool: str, ext=None) -> CartesianTarget:
     the part when the positioner turns)."""
     q = np.asarray(q, dtype=float)
     values = external_values(ws, ext)
-    if values is None:
-        base, axes, tree = ws.placement.base.matrix, None, None
-    else:
+    axes = tree = None
+    if values is not None:
         tree = ws.cell.kinematics()
         axes = tree.axes_of(ws.placement.name, values.values)
-        base = tree.robot_base(ws.placement.name, axes)
-    world = Pose.from_matrix(base @ ws.robot.fk_matrix(q)) @ ws.cell.tool(tool).tcp
-    pose = ws.cell.express(world, frame, axes=axes, tree=tree)
+    tcp = Pose.from_matrix(ws.robot.fk_matrix(q)) @ ws.cell.tool(tool).tcp  # in the robot base
+    pose = ws.cell.express(tcp, frame, ws.placement.name, axes, tree=tree)
     return CartesianTarget(pose, frame, ws.robot.branch(q), tuple(float(v) for v in q), ext=values)
 
 

@@ -445,7 +445,7 @@ def teach_move(doc: Document, index: int, kind: str, q, *, frame: str | None = N
     if kind.upper() not in ("PTP", "LIN"):
         raise ValueError("teach a PTP or a LIN; a CIRC needs two points")
     ws = taught_at(doc, ext)
-    edit = with_external(ws, teach.record(ws, index, kind, q, frame=frame, tool=tool))
+    edit = with_external(ws, teach.record(ws, index, kind, q, frame=frame, tool=tool, ext=ws.ext))
     doc.apply(edit)
     return edit.index
 
@@ -455,7 +455,7 @@ def touch_up(doc: Document, index: int, q, slot: int = -1, ext=None) -> None:
     `teach_move`."""
     _move_at(doc, index)
     ws = taught_at(doc, ext)
-    edit, _ = teach.touch_up(ws, index, q, slot)
+    edit, _ = teach.touch_up(ws, index, q, slot, ws.ext)
     ins = doc.program.instructions[index]
     doc.apply(with_external(ws, edit, slot, auxiliary=isinstance(ins, Circ) and slot % 2 == 0))
 

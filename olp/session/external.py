@@ -166,8 +166,9 @@ def taught_at(doc, ext=None) -> TaughtAt:
 def with_external(ws: TaughtAt, edit, slot: int = -1, auxiliary: bool = False):
     """A teaching edit (olp.teach.edit.ProgramEdit) with the external axes' values `ws.ext` on
     the points it sets and the inline target it writes in target slot `slot` (unchanged without
-    external axes, or for a CIRC's `auxiliary` point, which takes the axes of its move's end)."""
-    if ws.ext is None or auxiliary:
+    external axes); a CIRC's `auxiliary` point records none (it takes the axes of its move's end;
+    taught where `ws.ext` has the frames and the base all the same)."""
+    if ws.ext is None:
         return edit
     from dataclasses import replace
 
@@ -175,7 +176,8 @@ def with_external(ws: TaughtAt, edit, slot: int = -1, auxiliary: bool = False):
     from olp.program.instructions import targets_of
     from olp.program.targets import ExternalValues
 
-    values = ExternalValues(tuple(float(v) for v in ws.ext), tuple(a.unit for a in ws.mechanisms.axes))
+    values = None if auxiliary else ExternalValues(tuple(float(v) for v in ws.ext),
+                                                   tuple(a.unit for a in ws.mechanisms.axes))
     points = {name: replace(target, ext=values) for name, target in edit.points.items()}
     replaced = {}
     for line, ins in edit.replaced.items():

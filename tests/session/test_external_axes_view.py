@@ -72,6 +72,26 @@ def test_manual_pose_moves_the_track_within_its_limits_and_teaches_there(track_d
     assert np.allclose(world, pose.tcp_world(), atol=1e-9)  # the TCP where the track had the robot
 
 
+def test_teaching_on_a_turned_positioner_puts_the_point_on_the_part_where_it_is(positioner_doc):
+    doc = positioner_doc
+    q = np.radians([-70, -90, 90, 0, 45, 0])
+    ext = np.radians([60.0, 30.0])
+    line = edits.teach_move(doc, 4, "PTP", q, frame="pipe", ext=ext)
+    name = doc.program.instructions[line].target.name
+    point = doc.program.points[name]
+    assert point.frame == "pipe" and np.allclose(point.ext.values, ext)
+    tree = doc.cell.kinematics()
+    axes = tree.axes_of("r1", ext)
+    tcp = doc.placement.base.matrix @ doc.robot.fk_matrix(q) @ doc.cell.tool("torch").tcp.matrix
+    assert np.allclose(tree.frame_matrix("pipe", axes) @ point.pose.matrix, tcp, atol=1e-9)
+    q, ext = np.radians([-60, -85, 95, 10, 40, 5]), np.radians([-20.0, 110.0])
+    edits.touch_up(doc, line, q, ext=ext)  # touched up with the positioner turned elsewhere
+    moved = doc.program.points[name]
+    tcp = doc.placement.base.matrix @ doc.robot.fk_matrix(q) @ doc.cell.tool("torch").tcp.matrix
+    assert np.allclose(moved.ext.values, ext)
+    assert np.allclose(tree.frame_matrix("pipe", tree.axes_of("r1", ext)) @ moved.pose.matrix, tcp, atol=1e-9)
+
+
 def test_properties_program_and_edit_a_targets_external_axes(track_doc):
     doc = track_doc
     index = next(i for i, ins in enumerate(doc.program.instructions)
