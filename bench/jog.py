@@ -85,7 +85,7 @@ def main() -> None:
     print(f"{'case':<9} {'first':>7} {'mean':>7} {'p95':>7} {'p95 cpu':>8} {'max':>7} {'steps':>6} "
           f"{'p95 x ruckig':>12}  stopped by")
     worst = worst_cpu = 0.0
-    from olp.controller.jog import AxisMap
+    from olp.controller.jog_maps import AxisMap
     from olp.robot.library import load_robot
 
     coupled = AxisMap(load_robot(cell.robots[0].model)).coupled(1)

@@ -15,7 +15,7 @@ on keys: a virtual spring from the mouse to the TCP).
 
 from olp.controller.controller import ControllerSettings, Readout, VirtualController
 from olp.controller.guard import GuardOptions, MotionGuard
-from olp.controller.jog import CYCLE, INCREMENTS, Increment, JogSpeeds
+from olp.controller.jog_values import CYCLE, INCREMENTS, Increment, JogSpeeds
 from olp.controller.leadthrough import FRAMES as GUIDE_FRAMES
 from olp.controller.leadthrough import MODES as GUIDE_MODES
 from olp.controller.leadthrough import LeadThrough

@@ -43,7 +43,8 @@ from olp.controller import conventions
 from olp.controller.conventions import Readout
 from olp.controller.executor import Executor
 from olp.controller.guard import GuardOptions, MotionGuard
-from olp.controller.jog import CYCLE, ExternalAxes, Jogger, JogSpeeds
+from olp.controller.jog import Jogger
+from olp.controller.jog_values import CYCLE, ExternalAxes, JogSpeeds
 from olp.controller.jogging import Jogging
 from olp.controller.messages import MessageList
 from olp.controller.readout import Position

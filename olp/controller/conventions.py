@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from olp.controller.jog import COORDINATES, Increment
+from olp.controller.jog_values import COORDINATES, Increment
 from olp.controller.state import Mode
 
 COORDINATE_LABELS = {

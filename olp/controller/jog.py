@@ -21,315 +21,16 @@ limits at the current pose).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from ruckig import ControlInterface, InputParameter, OutputParameter, Result, Ruckig, Trajectory
 
 from olp.controller.guard import EPS_JOINT, MotionGuard, Verdict
+from olp.controller.jog_maps import AxisMap, AxisTurn, CartesianMap
+from olp.controller.jog_values import (CAP_MARGIN, COORDINATES, CYCLE, REST, UNREACHABLE, ExternalAxes,
+                                       ExternalRuckig, Increment, JogMotion, JogResult, JogSpeeds)
 from olp.controller.speed import MonitoredPoints
 from olp.controller.state import T1_SPEED_LIMIT
-from olp.geometry import tool_inverse
-
-CYCLE = 0.012  # s: the KUKA interpolation cycle
-COORDINATES = ("axis", "world", "robot", "base", "tool")
-CAP_MARGIN = 0.98  # jog speeds aim this far under the T1 cap
-REST = 1e-9  # speed (m/s, rad/s) below which a dof stands still
-UNREACHABLE = Verdict("reach", "Workspace limit: the position cannot be reached")
-
-
-@dataclass(frozen=True)
-class Increment:
-    """One key press moves this far: `linear` m in Cartesian modes, `angular` rad for rotations
-    and axes. The pendant's 10 / 1 / 0.1 mean mm and degrees at once."""
-
-    linear: float
-    angular: float
-
-    @classmethod
-    def mm_deg(cls, value: float) -> Increment:
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"an increment must be positive, not {value!r}")
-        return cls(value / 1000.0, math.radians(value))
-
-    @property
-    def label(self) -> str:
-        return f"{self.linear * 1000:g} mm / {math.degrees(self.angular):g}°"
-
-
-INCREMENTS = (None, Increment.mm_deg(10), Increment.mm_deg(1), Increment.mm_deg(0.1))
-
-
-@dataclass(frozen=True)
-class JogSpeeds:
-    """Jog speeds at 100 % jog override. Axes: fractions of the robot's limits."""
-
-    axis_velocity: float = 0.2
-    axis_acceleration: float = 0.5
-    axis_jerk: float = 0.5
-    linear_velocity: float = T1_SPEED_LIMIT  # m/s
-    linear_acceleration: float = 1.0  # m/s^2
-    linear_jerk: float = 10.0  # m/s^3
-    angular_velocity: float = math.radians(45.0)  # rad/s
-    angular_acceleration: float = math.radians(180.0)
-    angular_jerk: float = math.radians(1800.0)
-
-
-@dataclass
-class JogResult:
-    q: np.ndarray
-    verdict: Verdict | None = None  # why the jog stopped early (posted once)
-    frozen: bool = False  # stopped on the spot (no braking possible)
-    flange: np.ndarray | None = None  # flange pose of q in the robot base, where a Cartesian jog knows it
-    ext: np.ndarray | None = None  # the external axes' new values (SI) when they were jogged
-
-
-class ExternalAxes:
-    """The robot's external axes E1..En (`olp.cell.kinematics.ExternalAxis`, SI) as jogging
-    needs them: limits, speeds, which of them carry the robot (a track: its TCP moves with them),
-    and the guard's check at a set of their values (`assess(q, ext)`)."""
-
-    def __init__(self, axes, jerk, carries_robot, assess, margin: float = math.radians(0.1),
-                 slide_margin: float = 1e-4) -> None:
-        self.axes = tuple(axes)
-        self.jerk = np.asarray(jerk, dtype=float)  # m/s^3 or rad/s^3, the mechanisms' robot.toml
-        self.names = [a.name for a in self.axes]
-        self.lower = np.array([a.lower for a in self.axes])
-        self.upper = np.array([a.upper for a in self.axes])
-        self.velocity = np.array([a.velocity for a in self.axes])
-        self.acceleration = np.array([a.acceleration for a in self.axes])
-        self.carries_robot = np.array([bool(c) for c in carries_robot])
-        self.margin = np.array([slide_margin if a.prismatic else margin for a in self.axes])
-        self.assess = assess  # (q, ext) -> olp.controller.guard.Assessment with the mechanisms at ext
-
-    def __len__(self) -> int:
-        return len(self.axes)
-
-    def slack(self, ext) -> np.ndarray:
-        ext = np.asarray(ext, dtype=float)
-        return np.minimum(ext - (self.lower + self.margin), (self.upper - self.margin) - ext)
-
-
-class _ExternalRuckig:
-    """Ruckig objects sized to the external axes (the jog's and the stopping point's)."""
-
-    def __init__(self, n: int, dt: float) -> None:
-        self.otg, self.out = Ruckig(n, dt), OutputParameter(n)
-        self.brake, self.traj, self.brake_inp = Ruckig(n), Trajectory(n), InputParameter(n)
-        self.brake_inp.control_interface = ControlInterface.Velocity
-        self.brake_inp.target_velocity = [0.0] * n
-        self.brake_inp.target_acceleration = [0.0] * n
-
-
-class CartesianMap:
-    """s (6,) in the jog frame -> flange pose in the robot base -> joints."""
-
-    def __init__(self, robot, base: np.ndarray, tool: np.ndarray, q0, frame_rotation: np.ndarray) -> None:
-        self.robot = robot
-        self.base_inv = np.linalg.inv(base)
-        self.tool_inv = tool_inverse(np.asarray(tool, dtype=float))  # flange = TCP @ tool^-1 (olp.geometry)
-        self.tcp0 = base @ robot.fk_matrix(q0) @ tool
-        self.frame = np.asarray(frame_rotation, dtype=float)
-        self.revolute = np.array([j.type != "prismatic" for j in robot.chain.joints])
-        self.last_flange: np.ndarray | None = None  # the flange pose of the last joints() found
-        # flange(s) = base^-1 @ TCP(s) @ tool^-1 with TCP(s) = [F R(s) F^T R0, p0 + F s_xyz]: its
-        # constant factors once, so a step costs R(s) and three 3x3 products
-        rb, pb = self.base_inv[:3, :3], self.base_inv[:3, 3]
-        rt, pt = self.tool_inv[:3, :3], self.tool_inv[:3, 3]
-        ft_r0 = self.frame.T @ self.tcp0[:3, :3]
-        self._a = rb @ self.frame  # base^-1 rotation into the jog frame
-        self._b = ft_r0 @ rt
-        self._c = ft_r0 @ pt
-        self._d = rb @ self.tcp0[:3, 3] + pb
-
-    def flange(self, s) -> np.ndarray:
-        s = np.asarray(s, dtype=float)
-        turn = _rotation(s[3:])
-        flange = np.empty((4, 4))
-        flange[:3, :3] = self._a @ turn @ self._b
-        flange[:3, 3] = self._a @ (turn @ self._c + s[:3]) + self._d
-        flange[3] = (0.0, 0.0, 0.0, 1.0)
-        return flange
-
-    def joints(self, s, near) -> np.ndarray | None:
-        """The IK solution nearest `near`, whole turns unwrapped towards it (limits are the
-        guard's business, so a solution just past a limit is still found and refused there)."""
-        near = np.asarray(near, dtype=float)
-        flange = self.flange(s)
-        if self.robot.closed_form:  # the closed form alone: no branch labels, no sorting
-            solutions = self.robot.ik_closed_form(flange, near)
-        else:
-            solutions = list(self.robot.ik(flange, near=near, within_limits=False).solutions)
-        if not solutions:
-            return None
-        self.last_flange = flange
-        q = np.array(solutions, dtype=float)  # (k, dof), all candidates at once
-        q = np.where(self.revolute, q + 2 * np.pi * np.round((near - q) / (2 * np.pi)), q)
-        d = np.sum((q - near) ** 2, axis=1)
-        return q[int(np.argmin(d))]  # the first of equals, as a loop with `<` takes it
-
-
-class AxisMap:
-    """The robot's axes as its controller counts them: p (rad) = sign * q + offset, plus the
-    axis couplings of robot.toml (FANUC: J3 against the horizon = URDF J3 - URDF J2). Column k
-    of `matrix` is how the URDF joints move per radian of controller axis k with the other
-    controller axes kept: jogging FANUC's J2 alone moves URDF J3 as well, so that the
-    controller's J3 stays."""
-
-    def __init__(self, robot) -> None:
-        self.robot = robot
-        n = robot.dof
-        zero = robot.from_controller_deg(np.zeros(n))
-        self.matrix = np.stack([robot.from_controller_deg(np.degrees(np.eye(n)[k])) - zero for k in range(n)], axis=1)
-
-    def coupled(self, key: int) -> bool:
-        """Does controller axis `key` move more than its own URDF joint?"""
-        return int(np.count_nonzero(np.abs(self.matrix[:, key]) > 1e-12)) > 1
-
-    def values(self, q) -> np.ndarray:
-        return np.radians(self.robot.to_controller_deg(q))
-
-    def joints(self, p) -> np.ndarray:
-        return self.robot.from_controller_deg(np.degrees(np.asarray(p, dtype=float)))
-
-    def limits(self, per_joint) -> np.ndarray:
-        """Per-controller-axis limits (speed, acceleration, jerk) from per-joint ones: the
-        tightest of the joints an axis moves, scaled by how much it moves them."""
-        u = np.abs(self.matrix)
-        ratio = np.where(u > 1e-12, np.asarray(per_joint, dtype=float)[:, None] / np.maximum(u, 1e-12), np.inf)
-        return ratio.min(axis=0)
-
-    def ranges_deg(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """(lower, upper) of each controller axis (deg) with the other controller axes kept, at q:
-        the URDF limits seen through the couplings (FANUC's J3 range moves with J2)."""
-        robot, q = self.robot, np.asarray(q, dtype=float)
-        now = robot.to_controller_deg(q)
-        lower, upper = np.empty(robot.dof), np.empty(robot.dof)
-        for k in range(robot.dof):
-            u = self.matrix[:, k]
-            moved = np.abs(u) > 1e-12
-            a = (robot.lower[moved] - q[moved]) / u[moved]
-            b = (robot.upper[moved] - q[moved]) / u[moved]
-            lower[k] = now[k] + math.degrees(float(np.max(np.minimum(a, b))))
-            upper[k] = now[k] + math.degrees(float(np.min(np.maximum(a, b))))
-        return lower, upper
-
-
-class AxisTurn:
-    """Flange poses of an axis jog without FK: turning axis k alone by d turns (or, prismatic,
-    moves) everything beyond it about (along) that axis where it stands, so
-    flange(q) = W(d) flange(q0) with W the turn about joint k's axis at q0, and q0's FK once.
-    A coupled jog moves several joints (`keys`, FANUC's J2 with J3): the turns compose, the
-    nearest the base outermost, flange(q) = W_a(d_a) W_b(d_b) flange(q0) for a < b, each
-    about its joint's axis where it stands at q0."""
-
-    def __init__(self, robot, q0: np.ndarray, key: int, keys=None) -> None:
-        from olp.robot.batch import joint_frames
-
-        origins, axes, flange = joint_frames(robot.chain, np.asarray(q0, dtype=float)[None])
-        self.keys = tuple(sorted(int(k) for k in (keys if keys is not None else (key,))))
-        self.key = key
-        self.q0 = np.asarray(q0, dtype=float)[list(self.keys)]
-        self.flange0 = flange[0]
-        self.origins = [origins[0, k] for k in self.keys]
-        self.axes = [axes[0, k] / np.linalg.norm(axes[0, k]) for k in self.keys]
-        self.prismatic = [robot.chain.joints[k].type == "prismatic" for k in self.keys]
-
-    def flange(self, q) -> np.ndarray:
-        pose = self.flange0
-        for k, q0, origin, axis, prismatic in reversed(list(zip(self.keys, self.q0, self.origins, self.axes,
-                                                               self.prismatic))):
-            d = float(q[k]) - float(q0)
-            turn = np.eye(4)
-            if prismatic:
-                turn[:3, 3] = axis * d
-            else:
-                turn[:3, :3] = r = _rotation(axis * d)
-                turn[:3, 3] = origin - r @ origin
-            pose = turn @ pose
-        return pose
-
-
-def _rotation(rotvec) -> np.ndarray:
-    """Rodrigues for one small rotation vector (faster than the general batched helper)."""
-    x, y, z = (float(v) for v in rotvec)
-    angle = math.sqrt(x * x + y * y + z * z)
-    if angle < 1e-15:
-        return np.eye(3)
-    x, y, z = x / angle, y / angle, z / angle
-    c, s = math.cos(angle), math.sin(angle)
-    t = 1.0 - c
-    return np.array([[c + x * x * t, x * y * t - z * s, x * z * t + y * s],
-                     [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
-                     [z * x * t - y * s, z * y * t + x * s, c + z * z * t]])
-
-
-class _Motion:
-    """One jog from key press to standstill."""
-
-    def __init__(self, key: int, direction: int, increment: Increment | None, cartesian: CartesianMap | None,
-                 start: np.ndarray, vmax: np.ndarray, amax: np.ndarray, jmax: np.ndarray) -> None:
-        self.key, self.direction, self.increment = key, direction, increment
-        self.cartesian = cartesian
-        self.held = True
-        self.blocked: Verdict | None = None
-        self.emergency = False  # a STOP 1 brakes this jog: it may not be taken up again
-        n = len(start)
-        self.inp = InputParameter(n)
-        self.inp.current_position = [float(v) for v in start]
-        self.inp.current_velocity = [0.0] * n
-        self.inp.current_acceleration = [0.0] * n
-        self.inp.max_velocity = [float(v) for v in vmax]
-        self.inp.max_acceleration = [float(v) for v in amax]
-        self.inp.max_jerk = [float(v) for v in jmax]
-        self.inp.target_acceleration = [0.0] * n
-        self.inp.target_velocity = [0.0] * n
-        self.inp.target_position = list(self.inp.current_position)
-        self.goal = None
-        if increment is not None:
-            step = increment.linear if cartesian is not None and key < 3 else increment.angular
-            goal = list(self.inp.current_position)
-            goal[key] += direction * step
-            self.goal = goal
-        self.looked = None  # guard assessment of the last accepted stopping point
-        self.turn: AxisTurn | None = None  # an axis jog's flange poses
-        self.axes: AxisMap | None = None  # a coupled axis jog runs on the controller's axis values
-        self.external = False  # an external axis jog: the positions are E1..En (SI)
-        self.ext_slack: np.ndarray | None = None  # its axes' slack to their limits at the last stop checked
-
-    @property
-    def velocity(self) -> np.ndarray:
-        return np.asarray(self.inp.current_velocity)
-
-    @property
-    def moving(self) -> bool:
-        inp = self.inp
-        return any(abs(v) > REST for v in inp.current_velocity) or any(abs(a) > REST for a in inp.current_acceleration)
-
-    def command(self, braking: bool) -> None:
-        inp = self.inp
-        if braking or self.blocked is not None or (self.goal is None and not self.held):
-            inp.control_interface = ControlInterface.Velocity
-            inp.target_velocity = [0.0] * len(inp.target_velocity)
-        elif self.goal is not None:
-            inp.control_interface = ControlInterface.Position
-            inp.target_position = self.goal
-            inp.target_velocity = [0.0] * len(inp.target_velocity)
-        else:
-            inp.control_interface = ControlInterface.Velocity
-            target = [0.0] * len(inp.target_velocity)
-            target[self.key] = self.direction * inp.max_velocity[self.key]
-            inp.target_velocity = target
-
-    @property
-    def finished(self) -> bool:
-        """Standing still with nothing more to do."""
-        if self.moving:
-            return False
-        if self.blocked is not None or self.goal is not None:
-            return True
-        return not self.held
-
 
 class Jogger:
     """Runs one jog at a time; `step(q)` once per control cycle."""
@@ -348,10 +49,10 @@ class Jogger:
         self._brake_inp.control_interface = ControlInterface.Velocity
         self._brake_inp.target_velocity = [0.0] * n
         self._brake_inp.target_acceleration = [0.0] * n
-        self.motion: _Motion | None = None
+        self.motion: JogMotion | None = None
         self.axes = AxisMap(robot)
         self.external: ExternalAxes | None = None  # set by the controller for a robot with E1..En
-        self._ext: _ExternalRuckig | None = None
+        self._ext: ExternalRuckig | None = None
 
     # -- keys ---------------------------------------------------------------------------------
 
@@ -394,7 +95,7 @@ class Jogger:
                                   CAP_MARGIN * self.cap / np.maximum(lever, 1e-6)) * o
                 amax = s.axis_acceleration * axes.limits(self.robot.acceleration_limits)
                 jmax = s.axis_jerk * axes.limits(self.robot.jerk_limits)
-                self.motion = _Motion(key, direction, increment, None, axes.values(q), vmax, amax, jmax)
+                self.motion = JogMotion(key, direction, increment, None, axes.values(q), vmax, amax, jmax)
                 self.motion.axes = axes
                 self.motion.turn = AxisTurn(self.robot, q, key, np.flatnonzero(np.abs(axes.matrix[:, key]) > 1e-12))
             else:
@@ -404,7 +105,7 @@ class Jogger:
                 amax = s.axis_acceleration * self.robot.acceleration_limits
                 jmax = s.axis_jerk * self.robot.jerk_limits
                 sign = float(self.robot.controller.axis_sign[key])
-                self.motion = _Motion(key, direction * (1 if sign > 0 else -1), increment, None, q, vmax, amax,
+                self.motion = JogMotion(key, direction * (1 if sign > 0 else -1), increment, None, q, vmax, amax,
                                       jmax)
                 self.motion.turn = AxisTurn(self.robot, q, key)
         else:
@@ -418,7 +119,7 @@ class Jogger:
             amax = np.array([s.linear_acceleration] * 3 + [s.angular_acceleration] * 3)
             jmax = np.array([s.linear_jerk] * 3 + [s.angular_jerk] * 3)
             mapping = CartesianMap(self.robot, base, tool, q, frame_rotation)
-            self.motion = _Motion(key, direction, increment, mapping, np.zeros(6), vmax, amax, jmax)
+            self.motion = JogMotion(key, direction, increment, mapping, np.zeros(6), vmax, amax, jmax)
         self.motion.looked = self.guard.assess(q, singular=self.motion.cartesian is not None)
         return True
 
@@ -447,9 +148,9 @@ class Jogger:
         amax = s.axis_acceleration * ext_axes.acceleration
         jmax = s.axis_jerk * ext_axes.jerk
         if self._ext is None:
-            self._ext = _ExternalRuckig(len(ext_axes), self.dt)
+            self._ext = ExternalRuckig(len(ext_axes), self.dt)
         ext = np.asarray(ext, dtype=float)
-        self.motion = _Motion(key, direction, increment, None, ext, vmax, amax, jmax)
+        self.motion = JogMotion(key, direction, increment, None, ext, vmax, amax, jmax)
         if increment is not None and ext_axes.axes[key].prismatic:  # a track: the increment's mm
             self.motion.goal[key] = float(ext[key]) + direction * increment.linear
         self.motion.external = True
@@ -556,7 +257,7 @@ class Jogger:
                 self.motion = None
         return JogResult(q_next, verdict, flange=flange)
 
-    def _step_external(self, m: _Motion, q: np.ndarray, ext: np.ndarray) -> JogResult:
+    def _step_external(self, m: JogMotion, q: np.ndarray, ext: np.ndarray) -> JogResult:
         """One cycle of an external axis jog: as an axis jog, the stopping point checked against
         the axes' software limits and (the mechanisms there) collisions before each step."""
         r = self._ext
@@ -577,7 +278,7 @@ class Jogger:
             self.motion = None
         return JogResult(q, verdict, ext=e_next)
 
-    def _check_external(self, m: _Motion, q: np.ndarray) -> Verdict | None:
+    def _check_external(self, m: JogMotion, q: np.ndarray) -> Verdict | None:
         r, ext_axes = self._ext, self.external
         out = r.out
         stop_at = list(out.new_position)
@@ -603,7 +304,7 @@ class Jogger:
         return verdict
 
     @staticmethod
-    def _flange_of(m: _Motion, q_next) -> np.ndarray | None:
+    def _flange_of(m: JogMotion, q_next) -> np.ndarray | None:
         """q_next's flange pose in the robot base as the jog knows it (speed monitoring needs no
         FK then): the pose IK just solved it for, or the turn of the jogged axis."""
         if q_next is None:
@@ -612,12 +313,12 @@ class Jogger:
             return m.cartesian.last_flange
         return m.turn.flange(q_next) if m.turn is not None else None
 
-    def _joints(self, m: _Motion, position, near) -> np.ndarray | None:
+    def _joints(self, m: JogMotion, position, near) -> np.ndarray | None:
         if m.cartesian is None:
             return np.asarray(position, dtype=float) if m.axes is None else m.axes.joints(position)
         return m.cartesian.joints(position, near)
 
-    def _check(self, m: _Motion, q, q_next) -> Verdict | None:
+    def _check(self, m: JogMotion, q, q_next) -> Verdict | None:
         """Is the step to q_next allowed, and is stopping after it still allowed?"""
         if m.cartesian is not None and not self._continuous(q, q_next, self.dt):
             return Verdict("singularity", self.guard.singularity_text(q))
@@ -633,7 +334,7 @@ class Jogger:
             m.looked = looked
         return verdict
 
-    def _stopping_point(self, m: _Motion) -> tuple[list, float]:
+    def _stopping_point(self, m: JogMotion) -> tuple[list, float]:
         """Where braking right after this step would end, and how long it would take."""
         out = self._out
         velocity, acceleration = out.new_velocity, out.new_acceleration

@@ -11,7 +11,7 @@ import numpy as np
 
 from olp.cell.model import FLANGE, WORLD
 from olp.controller import conventions
-from olp.controller.jog import Increment
+from olp.controller.jog_values import Increment
 
 
 class Jogging:

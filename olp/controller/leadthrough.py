@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from olp.controller.jog import CAP_MARGIN, CYCLE
+from olp.controller.jog_values import CAP_MARGIN, CYCLE
 from olp.controller.state import Mode
 from olp.geometry import matrix_to_rotvec
 

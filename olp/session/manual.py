@@ -30,7 +30,8 @@ import numpy as np
 
 from olp.controller.drag import plane_point
 from olp.controller.guard import MotionGuard
-from olp.controller.jog import CartesianMap, UNREACHABLE
+from olp.controller.jog_maps import CartesianMap
+from olp.controller.jog_values import UNREACHABLE
 from olp.events import Event
 from olp.program.instructions import MOVES, Lin, Ptp, targets_of
 from olp.session.external import mechanisms_of

@@ -330,7 +330,7 @@ def test_letting_go_of_shift_stops_a_program_in_t1(conveyor, make):
 @pytest.mark.parametrize("d", [0.01, -0.3, 0.7])
 def test_a_coupled_j2_jogs_flange_without_fk_is_the_fk(d):
     """Speed monitoring takes a J2 jog's flange from the turns of J2 and J3 (no FK per cycle)."""
-    from olp.controller.jog import AxisTurn
+    from olp.controller.jog_maps import AxisTurn
     from olp.robot.library import load_robot
 
     robot = load_robot("fanuc_lrmate200id")

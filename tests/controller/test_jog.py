@@ -197,7 +197,7 @@ _mm = st.tuples(*[st.floats(-800.0, 800.0)] * 3)
 def test_cartesian_map_flange_is_base_inverse_tcp_tool_inverse(base_xyz, base_abc, tool_xyz, tool_abc, frame_abc, s):
     """The jog's flange for a step s: base^-1 @ TCP(s) @ tool^-1, TCP(s) the TCP at the key press
     moved by s[:3] along and turned by s[3:] about the jog frame's axes (about the TCP)."""
-    from olp.controller.jog import CartesianMap
+    from olp.controller.jog_maps import CartesianMap
     from olp.geometry import Pose
     from olp.robot.library import load_robot
 
