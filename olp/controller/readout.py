@@ -34,9 +34,8 @@ class Position:
     def tcp_in(self, frame: str) -> Pose:
         """The TCP in a cell frame ('world', a base, or 'robot' for the robot base)."""
         ctl = self.ctl
-        if frame == "robot":
-            return Pose.from_matrix(ctl.base_matrix).inv() @ self.tcp_world
-        return ctl.cell.express(self.tcp_world, frame, axes=ctl.mechanism_axes() or None, tree=ctl.tree)
+        where = ctl.placement.name if frame == "robot" else frame
+        return ctl.cell.express(self.tcp_world, where, axes=ctl.mechanism_axes() or None, tree=ctl.tree)
 
     def axis_ranges_deg(self) -> tuple[np.ndarray, np.ndarray]:
         return self.ctl.jogger.axes.ranges_deg(self.ctl.q)

@@ -151,6 +151,9 @@ def test_cartesian_jogging_follows_the_base_where_the_track_put_it(track, make):
     hold(ctl, 2, +1, 0.05)  # Z + 10 mm
     assert np.asarray(ctl.tcp_world.position) - before == pytest.approx([0.0, 0.0, 0.01], abs=1e-6)
     cycles(ctl, 0.05)
+    # the readout in the robot base: the arm's own forward kinematics, wherever the track has it
+    tcp = ctl.robot.fk_matrix(ctl.q) @ track.tool(ctl.tool).tcp.matrix
+    assert np.allclose(ctl.tcp_in("robot").matrix, tcp, atol=1e-9)
 
 
 def test_a_program_taught_along_the_track_runs_with_it(track, make):
