@@ -309,9 +309,8 @@ class _Resolver:
         ext[b.axes] = c
         axes = self.tree.axes_of(self.placement.name, ext)
         tool = self.tool_matrices.get(getattr(ins, "tool", None), np.eye(4))
-        tcp = (np.linalg.inv(self.tree.robot_base(self.placement.name, axes))
-               @ self.tree.frame_matrix(target.frame, axes) @ target.pose.matrix)
-        flange = flange_of(tcp, tool)
+        tcp = self.cell.express(target.pose, self.placement.name, target.frame, axes, tree=self.tree)
+        flange = flange_of(tcp.matrix, tool)
         return bool(self.robot.ik(flange))
 
     def _only_logic_between(self, a: int | None, b: int) -> bool:
