@@ -3,7 +3,8 @@ program, and the temporary files a kill leaves are gone after the next save.
 
 A third of the kills come at any moment (within about two saves' time, measured in this run so
 that a loaded machine does not shift them), a third while a temporary file exists (the write itself
-is a few ms of a save that mostly builds the text, so random moments alone would rarely hit it),
+is a few ms of a save that mostly builds the text, so random moments alone would rarely hit it: the
+saver is stopped with SIGSTOP when its temporary file is seen, and killed if the file is still there),
 and a third just after a save replaced the file (so the file is seen in both versions however
 slow the machine is).
 
@@ -65,10 +66,26 @@ def _version(base: Program, tag: str, copies: int = 300) -> Program:
                    description=f"version {tag}")
 
 
-def _wait_for_a_temp(folder: Path, timeout_s: float = 2.0) -> None:
+def _wait_for_a_new_temp(folder: Path, known: set, timeout_s: float = 2.0) -> bool:
     end = time.monotonic() + timeout_s
-    while not _temps(folder) and time.monotonic() < end:
-        pass
+    while time.monotonic() < end:
+        if set(_temps(folder)) - known:
+            return True
+    return False
+
+
+def _freeze_while_writing(saver: int, folder: Path, attempts: int = 20) -> bool:
+    """Stop the saver (SIGSTOP) at a moment its temporary file exists, so the kill that follows
+    lands while it writes however loaded the machine is (a busy-wait that saw the file may lose
+    its core before the kill). False if no attempt caught it; the saver then runs on."""
+    known = set(_temps(folder))  # left by earlier kills
+    for _ in range(attempts):
+        seen = _wait_for_a_new_temp(folder, known)
+        os.kill(saver, signal.SIGSTOP)
+        if seen and set(_temps(folder)) - known:
+            return True
+        os.kill(saver, signal.SIGCONT)
+    return False
 
 
 def _wait_for_a_replace(target: Path, timeout_s: float = 60.0) -> None:
@@ -102,6 +119,7 @@ def test_a_save_killed_at_any_moment_leaves_the_old_or_the_new_file(tmp_path):
                               env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     rng = random.Random(14)
     seen = set()
+    hits_while_writing = 0
     try:
         assert server.stdout.readline().strip() == "READY"
         for kill in range(KILLS):
@@ -111,8 +129,8 @@ def test_a_save_killed_at_any_moment_leaves_the_old_or_the_new_file(tmp_path):
             if kill % 3 == 0:
                 time.sleep(rng.uniform(0.0, 2.5 * save_s))  # anywhere in the first saves
             elif kill % 3 == 1:
-                _wait_for_a_temp(work)  # while the data is written: most of a save is making it
-                time.sleep(rng.uniform(0.0, 0.002))
+                writing = _freeze_while_writing(saver, work)  # most of a save is making the text
+                hits_while_writing += writing
             else:
                 _wait_for_a_replace(target)  # a save completed: the file is the other version now
                 time.sleep(rng.uniform(0.0, save_s))
@@ -128,6 +146,7 @@ def test_a_save_killed_at_any_moment_leaves_the_old_or_the_new_file(tmp_path):
         server.kill()
         server.wait(20)
     assert len(seen) == 2, "the savers never replaced the file: kill later"
+    assert hits_while_writing, "no kill hit a save while it wrote"
 
     left = _temps(work)
     assert left, "no kill hit a save while it wrote"
