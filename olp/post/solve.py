@@ -167,10 +167,8 @@ class _Mechanisms:
 
     def tcp_in(self, frame: str, joints: np.ndarray, tool: str, ext) -> Pose:
         """The TCP of `joints` in `frame`, with the mechanisms at `ext` (the robot base on its track)."""
-        axes = self.mechanism_axes(ext)
-        base = self.placement.base.matrix if axes is None else self.tree.robot_base(self.placement.name, axes)
-        world = Pose.from_matrix(base @ self.robot.fk_matrix(joints)) @ self.cell.tool(tool).tcp
-        return self.cell.express(world, frame, axes=axes, tree=self.tree)
+        tcp = Pose.from_matrix(self.robot.fk_matrix(joints)) @ self.cell.tool(tool).tcp  # in the robot base
+        return self.cell.express(tcp, frame, self.placement.name, self.mechanism_axes(ext), tree=self.tree)
 
 
 class ResolversAt:
