@@ -53,6 +53,11 @@ class ExternalSchedule:
     at_point: dict[tuple[int, int], np.ndarray] = field(default_factory=dict)
     issues: list[Issue] = field(default_factory=list)
 
+    def before(self, index: int) -> np.ndarray:
+        """The axes where the moves before instruction `index` leave them (`start` before the first)."""
+        earlier = [i for i in self.at_move if i < index]
+        return self.at_move[max(earlier)] if earlier else self.start
+
 
 @dataclass
 class _Bound:
