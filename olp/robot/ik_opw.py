@@ -17,6 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
+from olp.robot import native
 from olp.robot.kinematics import Chain, closest_points, wrap_angle
 
 TOL = 1e-9  # geometric tolerance for recognising the structure
@@ -77,6 +78,11 @@ class OpwGeometry:
                 l2 * l2, l3 * l3, 2.0 * l2 * l3, self.shoulder.real, self.shoulder.imag,
                 self.upper_arm.real, self.upper_arm.imag, self.forearm.real, self.forearm.imag,
                 self.beta_diff, self.s1, self.s2, self.s3, self.sigma)
+
+    @cached_property
+    def native(self):
+        """The constants for the compiled kernel (olp.robot.native): made once, when it is first used."""
+        return native.kernel.kernel(self.scalars)
 
     @classmethod
     def from_chain(cls, chain: Chain) -> "OpwGeometry":
@@ -226,12 +232,19 @@ def _solve_block(geo: "OpwGeometry", rot, pos, q4_hint, dest: np.ndarray, ok: np
 
 
 def solve(geo: "OpwGeometry", matrix, q4_hint: float = 0.0) -> list[tuple[int, tuple[float, ...]]]:
-    """All reachable branches for one flange pose (4x4): [(branch index, q wrapped to (-pi, pi])]."""
+    """All reachable branches for one flange pose (4x4): [(branch index, q wrapped to (-pi, pi])].
+    The compiled kernel where it is built (olp.robot.native), else `_solve_one`: the same answers."""
+    hint = (float(q4_hint) + math.pi) % (2.0 * math.pi) - math.pi
+    kernel = native.kernel
+    if kernel is not None:
+        found = kernel.opw_solve(geo.native, matrix, hint)
+        if found is not None:
+            return found
     if type(matrix) is np.ndarray and matrix.dtype == np.float64:
         rows = matrix.tolist()
     else:
         rows = [[float(matrix[i][j]) for j in range(4)] for i in range(3)]
-    return _solve_one(geo.scalars, rows, (float(q4_hint) + math.pi) % (2.0 * math.pi) - math.pi)
+    return _solve_one(geo.scalars, rows, hint)
 
 
 def _solve_one(constants, rows, hint) -> list[tuple[int, tuple[float, ...]]]:
@@ -314,10 +327,16 @@ def solve_batch(geo: "OpwGeometry", matrices: np.ndarray, q4_hint=None) -> tuple
 
     Unreachable entries are NaN. Joint limits are not applied here.
     At a wrist singularity q4 takes `q4_hint` (N,) or 0 and q6 takes the rest.
+    The compiled kernel where it is built (olp.robot.native), else `_solve_block` in numpy.
     """
     mats = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)
     n = mats.shape[0]
     hint = np.zeros(n) if q4_hint is None else _wrap(np.broadcast_to(np.asarray(q4_hint, float), (n,)))
+    kernel = native.kernel
+    if kernel is not None:
+        out, ok = np.empty((n, 8, 6)), np.empty((n, 8), dtype=bool)
+        kernel.opw_solve_batch(geo.native, np.ascontiguousarray(mats), np.ascontiguousarray(hint), out, ok)
+        return out, ok
     out = np.empty((8, 6, n))
     ok = np.zeros((8, n), dtype=bool)
     # Chunks small enough for the CPU cache: numpy is memory-bound on long temporaries.

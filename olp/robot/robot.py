@@ -10,7 +10,7 @@ from itertools import chain as _chain
 import numpy as np
 
 from olp.geometry import Pose
-from olp.robot import choice, ik_numeric, ik_opw, ik_ur
+from olp.robot import choice, ik_numeric, ik_opw, ik_ur, native
 from olp.robot.batch import flange_jacobian, flange_poses
 from olp.robot.configuration import Branch, ConfigFlags, encode_flags, wrist_flipped
 from olp.robot.kinematics import Chain, build_chain
@@ -236,6 +236,13 @@ class Robot:
         """
         target = _as_matrix(pose)
         near = self.home if near is None else np.asarray(near, dtype=float)
+        if branch is None and flags is None and self.closed_form and native.kernel is not None:
+            found = self._ik_native(target, near, within_limits)  # the same answer, compiled
+            if found is not None:
+                data, labels = found
+                if labels:
+                    return IkResult(np.frombuffer(data).reshape(len(labels), self.dof), labels)
+                return IkResult(_NONE, (), self._no_solution(target, near, within_limits))
         if self.opw is not None:
             joints, labels = self._ik_opw(target, near, within_limits)
         elif self.ur is not None:
@@ -298,8 +305,30 @@ class Robot:
         """Axis 5's controller sign and offset: the wrist bit is A5 as the controller shows it below 0."""
         return self.controller.axis_sign[4], self.controller.axis_offset[4]
 
+    @cached_property
+    def _native_kernel(self):
+        """The closed form's constants, the turn tables and the labels for the compiled kernel."""
+        return native.kernel.kernel(None if self.opw is None else self.opw.scalars, self._turn_axes,
+                                    *self._flip_rule, _OPW_ARM_BITS, _BRANCHES)
+
+    def _ik_native(self, target, near, within_limits, sort: bool = True):
+        """`_ik_opw` or `_ik_ur` by the compiled kernel, and sorted as `_nearest_first` sorts: (n * dof
+        float64 as a bytearray, the labels); unsorted: what `_ik_opw` / `_ik_ur` return. None where
+        the kernel does not take the input (then the Python code runs)."""
+        kernel = native.kernel
+        if self.opw is not None:
+            return kernel.opw_ik(self._native_kernel, target, near, within_limits, sort)
+        if not within_limits or len(near) != 6:
+            return None
+        base = self._ur_base(target, near)
+        return kernel.turns(self._native_kernel, [q for q, _ in base], [b.code & 6 for _, b in base], near, sort)
+
     def _ik_opw(self, target, near, within_limits) -> tuple[list[tuple[float, ...]], list[Branch]]:
         """Every solution (each base solution's turns within the limits, in turn order) and its label."""
+        if native.kernel is not None:
+            found = self._ik_native(target, near, within_limits, sort=False)
+            if found is not None:
+                return found
         flip_sign, flip_offset = self._flip_rule
         labels = _OPW_LABELS
         base: list = []
@@ -322,13 +351,22 @@ class Robot:
         # shoulder and elbow labels are turn-invariant: one FK per base solution; the wrist label
         # follows A5's sign, which a whole turn of A5 can change
         flip_sign, flip_offset = self._flip_rule
-        base = _unique([(q, self.branch(q)) for _, q in ik_ur.solve(self.ur, target, q6_hint=near[5])])
+        base = self._ur_base(target, near)
         if not within_limits:
             return [q for q, _ in base], [b for _, b in base]
+        if native.kernel is not None and len(near) == 6:
+            found = native.kernel.turns(self._native_kernel, [q for q, _ in base], [b.code & 6 for _, b in base],
+                                        near, False)
+            if found is not None:
+                return found
         rows, arms = ik_opw.turns_of_each([q for q, _ in base], [b.code & 6 for _, b in base], self._turn_axes)
         degrees = math.degrees
         return rows, [Branch.of_code(arm + wrist_flipped(degrees(flip_sign * q[4] + flip_offset)))
                       for q, arm in zip(rows, arms)]
+
+    def _ur_base(self, target, near) -> list:
+        """The UR closed form's distinct solutions with their branches (one FK each)."""
+        return _unique([(q, self.branch(q)) for _, q in ik_ur.solve(self.ur, target, q6_hint=near[5])])
 
     def ik_closed_form(self, flange, near=None) -> list[np.ndarray]:
         """The closed form's base solutions (wrapped to (-pi, pi], no limits, no labels, no sorting),
@@ -431,3 +469,4 @@ def _same_solution(a, b) -> bool:
 _OPW_ARM_BITS = tuple(4 * (shoulder < 0) + 2 * (elbow > 0) for shoulder, elbow, _ in ik_opw.BRANCH_SIGNS)
 # their labels, indexed [solution index][wrist flipped]
 _OPW_LABELS = tuple((Branch.of_code(bits), Branch.of_code(bits + 1)) for bits in _OPW_ARM_BITS)
+_BRANCHES = tuple(Branch.of_code(code) for code in range(8))  # by code

@@ -1,0 +1,1039 @@
+/* The compiled IK kernel of olp.robot (issue 15): the OPW closed form of ik_opw._solve_one for one
+ * pose and for batches (ik_opw.solve_batch), and the rest of Robot.ik's closed-form path: the
+ * duplicates of a wrist singularity dropped (Robot._same_solution), branch labels, every extra turn
+ * within the limits (ik_opw.turns_of_each, from the tables of ik_opw.turn_axes) and the stable sort
+ * nearest first (robot._nearest_first).
+ *
+ * The Python code stays the reference (olp.robot.native decides which runs): the same operations
+ * in the same order, so the same numbers up to the last bit of a libm call (math.hypot is CPython's
+ * own; numpy's sin and cos may differ from libm's by an ulp). Build with -ffp-contract=off: a fused
+ * multiply-add would change the last bits against the Python code.
+ *
+ * No numpy C API: matrices come in and joints go out through the buffer protocol (float64,
+ * C-contiguous); a buffer of another layout makes the call return None and the caller takes the
+ * Python path.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NCONST 36 /* OpwGeometry.scalars */
+#define DOF 6
+#define CAPSULE "olp.robot._ikkernel.Kernel"
+
+static const double PI = 3.141592653589793;
+static const double TWO_PI = 6.283185307179586;
+
+/* Python's float % (the sign of the divisor), also numpy's remainder. */
+static double py_mod(double a, double b)
+{
+    double mod = fmod(a, b);
+    if (mod != 0.0) {
+        if ((b < 0.0) != (mod < 0.0))
+            mod += b;
+    }
+    else {
+        mod = copysign(0.0, b);
+    }
+    return mod;
+}
+
+static double wrap(double a) { return py_mod(a + PI, TWO_PI) - PI; }
+
+/* -- the turn tables of ik_opw.turn_axes ------------------------------------------------------ */
+
+enum { OPT_EXACT = -1, OPT_NONE = 0, OPT_ONE = 1, OPT_MANY = 2 };
+
+typedef struct {
+    int finite;
+    double lo, hi, lo_t, hi_t;
+    Py_ssize_t ncuts;
+    double *cuts;          /* ncuts */
+    int *kind;             /* ncuts + 1: OPT_* */
+    Py_ssize_t *start;     /* into values */
+    Py_ssize_t *count;
+    double *values;
+} Axis;
+
+typedef struct {
+    double c[NCONST];
+    int has_axes;
+    Axis axis[DOF];
+    double flip_sign, flip_offset;
+    int arm_bits[8];
+    PyObject *labels[8]; /* the Branch of each code */
+} Kernel;
+
+static void kernel_free(Kernel *k)
+{
+    for (int j = 0; j < DOF; j++) {
+        free(k->axis[j].cuts);
+        free(k->axis[j].kind);
+        free(k->axis[j].start);
+        free(k->axis[j].count);
+        free(k->axis[j].values);
+    }
+    for (int i = 0; i < 8; i++)
+        Py_XDECREF(k->labels[i]);
+    free(k);
+}
+
+static void capsule_free(PyObject *capsule)
+{
+    Kernel *k = (Kernel *)PyCapsule_GetPointer(capsule, CAPSULE);
+    if (k != NULL)
+        kernel_free(k);
+}
+
+static int read_doubles(PyObject *seq, double *out, Py_ssize_t n, const char *what)
+{
+    PyObject *fast = PySequence_Fast(seq, what);
+    if (fast == NULL)
+        return -1;
+    if (PySequence_Fast_GET_SIZE(fast) != n) {
+        Py_DECREF(fast);
+        PyErr_Format(PyExc_ValueError, "%s: expected %zd numbers", what, n);
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        out[i] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(fast, i));
+        if (out[i] == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(fast);
+            return -1;
+        }
+    }
+    Py_DECREF(fast);
+    return 0;
+}
+
+/* One axis of turn_axes: None (continuous) or (cuts, offsets, lo, hi, lo_t, hi_t); an offset is
+ * None (the exact rule decides), a float (the one turn) or a tuple of floats (none or several). */
+static int read_axis(PyObject *spec, Axis *axis)
+{
+    if (spec == Py_None) {
+        axis->finite = 0;
+        return 0;
+    }
+    if (!PyTuple_Check(spec) || PyTuple_GET_SIZE(spec) != 6) {
+        PyErr_SetString(PyExc_ValueError, "a turn axis is None or (cuts, offsets, lo, hi, lo_t, hi_t)");
+        return -1;
+    }
+    axis->finite = 1;
+    double limits[4];
+    for (int i = 0; i < 4; i++) {
+        limits[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(spec, 2 + i));
+        if (limits[i] == -1.0 && PyErr_Occurred())
+            return -1;
+    }
+    axis->lo = limits[0], axis->hi = limits[1], axis->lo_t = limits[2], axis->hi_t = limits[3];
+    PyObject *cuts = PySequence_Fast(PyTuple_GET_ITEM(spec, 0), "cuts");
+    if (cuts == NULL)
+        return -1;
+    PyObject *offsets = PySequence_Fast(PyTuple_GET_ITEM(spec, 1), "offsets");
+    if (offsets == NULL) {
+        Py_DECREF(cuts);
+        return -1;
+    }
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(cuts), total = 0;
+    int status = -1;
+    if (PySequence_Fast_GET_SIZE(offsets) != n + 1) {
+        PyErr_SetString(PyExc_ValueError, "a turn table has one offset more than cuts");
+        goto done;
+    }
+    for (Py_ssize_t i = 0; i <= n; i++) {
+        PyObject *o = PySequence_Fast_GET_ITEM(offsets, i);
+        if (PyTuple_Check(o))
+            total += PyTuple_GET_SIZE(o);
+        else if (o != Py_None)
+            total += 1;
+    }
+    axis->ncuts = n;
+    axis->cuts = malloc(sizeof(double) * (n + 1));
+    axis->kind = malloc(sizeof(int) * (n + 1));
+    axis->start = malloc(sizeof(Py_ssize_t) * (n + 1));
+    axis->count = malloc(sizeof(Py_ssize_t) * (n + 1));
+    axis->values = malloc(sizeof(double) * (total + 1));
+    if (!axis->cuts || !axis->kind || !axis->start || !axis->count || !axis->values) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        axis->cuts[i] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(cuts, i));
+        if (axis->cuts[i] == -1.0 && PyErr_Occurred())
+            goto done;
+    }
+    Py_ssize_t at = 0;
+    for (Py_ssize_t i = 0; i <= n; i++) {
+        PyObject *o = PySequence_Fast_GET_ITEM(offsets, i);
+        axis->start[i] = at;
+        if (o == Py_None) {
+            axis->kind[i] = OPT_EXACT;
+            axis->count[i] = 0;
+        }
+        else if (PyTuple_Check(o)) {
+            Py_ssize_t m = PyTuple_GET_SIZE(o);
+            axis->kind[i] = m == 0 ? OPT_NONE : OPT_MANY;
+            axis->count[i] = m;
+            for (Py_ssize_t j = 0; j < m; j++) {
+                axis->values[at] = PyFloat_AsDouble(PyTuple_GET_ITEM(o, j));
+                if (axis->values[at++] == -1.0 && PyErr_Occurred())
+                    goto done;
+            }
+        }
+        else {
+            axis->kind[i] = OPT_ONE;
+            axis->count[i] = 1;
+            axis->values[at] = PyFloat_AsDouble(o);
+            if (axis->values[at++] == -1.0 && PyErr_Occurred())
+                goto done;
+        }
+    }
+    status = 0;
+done:
+    Py_DECREF(cuts);
+    Py_DECREF(offsets);
+    return status;
+}
+
+/* kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None) */
+static PyObject *make_kernel(PyObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *names[] = {"constants", "axes", "flip_sign", "flip_offset", "arm_bits", "labels", NULL};
+    PyObject *constants, *axes = Py_None, *arm_bits = Py_None, *labels = Py_None;
+    double flip_sign = 1.0, flip_offset = 0.0;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O|OddOO", names, &constants, &axes, &flip_sign,
+                                     &flip_offset, &arm_bits, &labels))
+        return NULL;
+    Kernel *k = calloc(1, sizeof(Kernel));
+    if (k == NULL)
+        return PyErr_NoMemory();
+    k->flip_sign = flip_sign, k->flip_offset = flip_offset;
+    if (constants == Py_None) {
+        for (int i = 0; i < NCONST; i++)
+            k->c[i] = NAN;
+    }
+    else if (read_doubles(constants, k->c, NCONST, "constants") < 0)
+        goto fail;
+    if (axes != Py_None) {
+        PyObject *fast = PySequence_Fast(axes, "axes");
+        if (fast == NULL)
+            goto fail;
+        if (PySequence_Fast_GET_SIZE(fast) != DOF) {
+            Py_DECREF(fast);
+            PyErr_SetString(PyExc_ValueError, "axes: six turn axes expected");
+            goto fail;
+        }
+        for (int j = 0; j < DOF; j++) {
+            if (read_axis(PySequence_Fast_GET_ITEM(fast, j), &k->axis[j]) < 0) {
+                Py_DECREF(fast);
+                goto fail;
+            }
+        }
+        Py_DECREF(fast);
+        k->has_axes = 1;
+    }
+    if (arm_bits != Py_None) {
+        double bits[8];
+        if (read_doubles(arm_bits, bits, 8, "arm_bits") < 0)
+            goto fail;
+        for (int i = 0; i < 8; i++)
+            k->arm_bits[i] = (int)bits[i];
+    }
+    if (labels != Py_None) {
+        PyObject *fast = PySequence_Fast(labels, "labels");
+        if (fast == NULL)
+            goto fail;
+        if (PySequence_Fast_GET_SIZE(fast) != 8) {
+            Py_DECREF(fast);
+            PyErr_SetString(PyExc_ValueError, "labels: the 8 branches by code expected");
+            goto fail;
+        }
+        for (int i = 0; i < 8; i++) {
+            k->labels[i] = PySequence_Fast_GET_ITEM(fast, i);
+            Py_INCREF(k->labels[i]);
+        }
+        Py_DECREF(fast);
+    }
+    PyObject *capsule = PyCapsule_New(k, CAPSULE, capsule_free);
+    if (capsule == NULL)
+        goto fail;
+    return capsule;
+fail:
+    kernel_free(k);
+    return NULL;
+}
+
+static Kernel *get_kernel(PyObject *capsule)
+{
+    return (Kernel *)PyCapsule_GetPointer(capsule, CAPSULE);
+}
+
+/* -- atan2 for the batch ------------------------------------------------------------------------- */
+
+/* atan(k / 32), k = 0..32, correctly rounded (checked against a 60-digit series) */
+static const double ATAN_32THS[33] = {
+    0.0, 0.031239833430268277, 0.06241880999595735, 0.09347678115858947,
+    0.12435499454676144, 0.15499674192394097, 0.18534794999569476, 0.21535769969773805,
+    0.24497866312686414, 0.2741674511196588, 0.3028848683749714, 0.3310960767041321,
+    0.35877067027057225, 0.38588266939807375, 0.4124104415973873, 0.43833655985795783,
+    0.4636476090008061, 0.48833395105640554, 0.5123894603107377, 0.5358112379604637,
+    0.5585993153435624, 0.5807563535676704, 0.6022873461349642, 0.6231993299340659,
+    0.6435011087932844, 0.6632029927060933, 0.6823165548747481, 0.7008544078844502,
+    0.7188299996216245, 0.7362574289814281, 0.7531512809621944, 0.7695264804056583,
+    0.7853981633974483};
+
+/* atan(t) for t in [0, 1]: atan(k/32) + atan(u), u = (t - k/32) / (1 + t k/32) with |u| <= 1/64,
+ * whose Taylor series to u^9 leaves less than 1e-18 relative. t - k/32 is exact (Sterbenz). */
+static inline double atan_unit(double t)
+{
+    const int k = (int)(t * 32.0 + 0.5);
+    const double tk = 0.03125 * k;
+    const double u = (t - tk) / (1.0 + t * tk), u2 = u * u;
+    const double p = u2 * (-1.0 / 3.0 + u2 * (1.0 / 5.0 + u2 * (-1.0 / 7.0 + u2 * (1.0 / 9.0))));
+    return ATAN_32THS[k] + (u + u * p);
+}
+
+/* atan2 within about 1 ulp of libm's (tests/robot/test_native.py measures it), about three times
+ * as fast: libm's atan2 was most of the batch's time (18 a pose). Zeros, infinities and NaN go to
+ * libm. The batch only: the single-pose path keeps libm's, as math.atan2. */
+static inline double fast_atan2(double y, double x)
+{
+    /* without branches on the data (their mispredictions cost more than the arithmetic): the octant
+     * by table, atan2 = (offset + sign * atan(t)) + the offset's low part, exact for offset 0 */
+    static const double OFFSET[4] = {0.0, 1.5707963267948966, 3.141592653589793, 1.5707963267948966};
+    static const double OFFSET_LO[4] = {0.0, 6.123233995736766e-17, 1.2246467991473532e-16,
+                                        6.123233995736766e-17};
+    static const double SIGN[4] = {1.0, -1.0, -1.0, 1.0};
+    const double ax = fabs(x), ay = fabs(y);
+    if (!(ax > 0.0 && ay > 0.0 && ax < INFINITY && ay < INFINITY))
+        return atan2(y, x);
+    const int steep = ay > ax, octant = steep + 2 * (x < 0.0);
+    /* x < 0: pi - atan(t) (flat) or pi/2 + atan(t) (steep, pi - (pi/2 - atan(t))) */
+    const double t = (ax < ay ? ax : ay) / (ay < ax ? ax : ay); /* min / max: minsd, maxsd */
+    const double a = (OFFSET[octant] + SIGN[octant] * atan_unit(t)) + OFFSET_LO[octant];
+    return copysign(a, y);
+}
+
+/* the batch's atan2 over arrays, for the tests: atan2_batch(y, x, out) */
+static PyObject *atan2_batch(PyObject *self, PyObject *args)
+{
+    PyObject *y_obj, *x_obj, *out_obj;
+    if (!PyArg_ParseTuple(args, "OOO", &y_obj, &x_obj, &out_obj))
+        return NULL;
+    Py_buffer y, x, out;
+    if (PyObject_GetBuffer(y_obj, &y, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+        return NULL;
+    if (PyObject_GetBuffer(x_obj, &x, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyBuffer_Release(&y);
+        return NULL;
+    }
+    if (PyObject_GetBuffer(out_obj, &out, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) < 0) {
+        PyBuffer_Release(&y);
+        PyBuffer_Release(&x);
+        return NULL;
+    }
+    PyObject *result = NULL;
+    if (strcmp(y.format, "d") || strcmp(x.format, "d") || strcmp(out.format, "d") || y.len != x.len ||
+        y.len != out.len) {
+        PyErr_SetString(PyExc_ValueError, "atan2_batch: three float64 arrays of one length expected");
+    }
+    else {
+        const double *py = y.buf, *px = x.buf;
+        double *po = out.buf;
+        for (Py_ssize_t i = 0; i < y.len / (Py_ssize_t)sizeof(double); i++)
+            po[i] = fast_atan2(py[i], px[i]);
+        result = Py_None;
+        Py_INCREF(result);
+    }
+    PyBuffer_Release(&y);
+    PyBuffer_Release(&x);
+    PyBuffer_Release(&out);
+    return result;
+}
+
+/* -- the closed form ---------------------------------------------------------------------------- */
+
+/* ik_opw._solve_one: the reachable branches of one pose. m: the 4x4's first three rows (12 numbers);
+ * hint wrapped to (-pi, pi]. Writes the branch indices and joints, returns their number (<= 8).
+ * batch: as _solve_block, the flipped wrist with pi * sign(a) (0 for a = 0) instead of copysign(pi, a);
+ * and fast_atan2 and sqrt(a^2 + b^2) for libm's atan2 and hypot (within an ulp or two of them). */
+static inline int opw_solve_one(const double *c, const double *m, double hint, const int batch, int *index_out,
+                                double (*q_out)[DOF])
+{
+#define ATAN2(y, x) (batch ? fast_atan2((y), (x)) : atan2((y), (x)))
+    const double w0 = c[0], w1 = c[1], w2 = c[2], b = c[3];
+    const double p00 = c[4], p01 = c[5], p02 = c[6], p10 = c[7], p11 = c[8], p12 = c[9], p20 = c[10],
+                 p21 = c[11], p22 = c[12];
+    const double g00 = c[13], g01 = c[14], g02 = c[15], g10 = c[16], g11 = c[17], g12 = c[18], g20 = c[19],
+                 g21 = c[20], g22 = c[21];
+    const double l2sq = c[22], l3sq = c[23], l2l3x2 = c[24], sx = c[25], sz = c[26], ux = c[27], uz = c[28],
+                 fx = c[29], fz = c[30], beta_diff = c[31], s1 = c[32], s2 = c[33], s3 = c[34], sigma = c[35];
+    (void)p01, (void)p11, (void)p21;
+    const double r00 = m[0], r01 = m[1], r02 = m[2], x = m[3];
+    const double r10 = m[4], r11 = m[5], r12 = m[6], y = m[7];
+    const double r20 = m[8], r21 = m[9], r22 = m[10], z = m[11];
+    const double cx = x + r00 * w0 + r01 * w1 + r02 * w2;
+    const double cy = y + r10 * w0 + r11 * w1 + r12 * w2;
+    const double cz = z + r20 * w0 + r21 * w1 + r22 * w2;
+    const double rho2 = cx * cx + cy * cy;
+    int n = 0;
+    if (!(rho2 >= b * b - 1e-15))
+        return 0;
+    double radius = rho2 - b * b;
+    radius = sqrt(radius > 0.0 ? radius : 0.0);
+    const double inv_rho2 = 1.0 / (rho2 > 1e-300 ? rho2 : 1e-300);
+    const double h00 = r00 * p00 + r01 * p10 + r02 * p20;
+    const double h10 = r10 * p00 + r11 * p10 + r12 * p20;
+    const double h20 = r20 * p00 + r21 * p10 + r22 * p20;
+    const double h02 = r00 * p02 + r01 * p12 + r02 * p22;
+    const double h12 = r10 * p02 + r11 * p12 + r12 * p22;
+    const double h22 = r20 * p02 + r21 * p12 + r22 * p22;
+    int have_hint = 0;
+    double hint_c = 0.0, hint_s = 0.0;
+    int index = -2;
+    for (int si = 0; si < 2; si++) {
+        const double r = (si == 0 ? 1.0 : -1.0) * radius;
+        const double cphi = (cx * r + cy * b) * inv_rho2, sphi = (cy * r - cx * b) * inv_rho2;
+        const double px = r - sx, pz = cz - sz;
+        const double p2 = px * px + pz * pz;
+        const double cos_elbow = (p2 - l2sq - l3sq) / l2l3x2;
+        if (!(fabs(cos_elbow) <= 1.0 + 1e-12)) {
+            index += 4;
+            continue;
+        }
+        const double q1 = s1 * ATAN2(sphi, cphi);
+        const double elbow = acos(cos_elbow < -1.0 ? -1.0 : cos_elbow > 1.0 ? 1.0 : cos_elbow);
+        const double inv_p2 = 1.0 / (p2 > 1e-300 ? p2 : 1e-300);
+        const double k00 = cphi * h00 + sphi * h10, k10 = -sphi * h00 + cphi * h10, k20 = h20;
+        const double k02 = cphi * h02 + sphi * h12, k12 = -sphi * h02 + cphi * h12, k22 = h22;
+        for (int ei = 0; ei < 2; ei++) {
+            index += 2;
+            const double v = py_mod((ei == 0 ? -1.0 : 1.0) * elbow - beta_diff + PI, TWO_PI) - PI;
+            const double cv = cos(v), sv = sin(v);
+            const double ex = ux + cv * fx - sv * fz, ez = uz + sv * fx + cv * fz;
+            const double cu = (px * ex + pz * ez) * inv_p2, su = (pz * ex - px * ez) * inv_p2;
+            const double q2 = -s2 * ATAN2(su, cu), q3 = -s3 * v;
+            const double ct = cu * cv - su * sv, st = su * cv + cu * sv;
+            const double m00 = ct * k00 + st * k20, m10 = k10, m20 = -st * k00 + ct * k20;
+            const double m02 = ct * k02 + st * k22, m12 = k12, m22 = -st * k02 + ct * k22;
+            const double w00 = g00 * m00 + g01 * m10 + g02 * m20;
+            const double w10 = g10 * m00 + g11 * m10 + g12 * m20;
+            const double w20 = g20 * m00 + g21 * m10 + g22 * m20;
+            const double w02 = g00 * m02 + g01 * m12 + g02 * m22;
+            const double w12 = g10 * m02 + g11 * m12 + g12 * m22;
+            const double w22 = g20 * m02 + g21 * m12 + g22 * m22;
+            const double sin5 = batch ? sqrt(w02 * w02 + w12 * w12) : hypot(w02, w12);
+            const double q5 = ATAN2(sin5, w22);
+            double c4, s4, q4;
+            const int singular = sin5 < 1e-12;
+            if (singular) { /* wrist singular: q4 keeps the hint */
+                if (!have_hint) {
+                    hint_c = cos(hint), hint_s = sin(hint), have_hint = 1;
+                }
+                c4 = hint_c, s4 = hint_s, q4 = hint;
+            }
+            else {
+                const double inv5 = 1.0 / sin5;
+                c4 = w02 * inv5, s4 = w12 * inv5, q4 = ATAN2(w12, w02);
+            }
+            const double q6 = sigma * ATAN2(-s4 * w00 + c4 * w10, w22 * (c4 * w00 + s4 * w10) - sin5 * w20);
+            double *row = q_out[n];
+            index_out[n++] = index;
+            row[0] = q1, row[1] = q2, row[2] = q3, row[3] = q4, row[4] = q5, row[5] = q6;
+            double *flip = q_out[n];
+            index_out[n++] = index + 1;
+            flip[0] = q1, flip[1] = q2, flip[2] = q3, flip[4] = -q5;
+            if (singular) {
+                flip[3] = hint, flip[5] = q6;
+            }
+            else if (batch) {
+                const double a4 = q4 + 1e-300, a6 = q6 + 1e-300;
+                flip[3] = q4 - PI * (a4 > 0.0 ? 1.0 : a4 < 0.0 ? -1.0 : a4);
+                flip[5] = q6 - PI * (a6 > 0.0 ? 1.0 : a6 < 0.0 ? -1.0 : a6);
+            }
+            else {
+                flip[3] = q4 - copysign(PI, q4 + 1e-300);
+                flip[5] = q6 - copysign(PI, q6 + 1e-300);
+            }
+        }
+    }
+    return n;
+#undef ATAN2
+}
+
+/* matrix[i][j] for the first three rows and four columns, as the Python code reads a matrix that is
+ * not a float64 array; 0 where that fails (no error set: the Python code then says what is wrong). */
+static int read_nested(PyObject *obj, double *m)
+{
+    for (Py_ssize_t i = 0; i < 3; i++) {
+        PyObject *row = PySequence_GetItem(obj, i);
+        if (row == NULL)
+            goto fail;
+        for (Py_ssize_t j = 0; j < 4; j++) {
+            PyObject *x = PySequence_GetItem(row, j);
+            if (x == NULL || PyUnicode_Check(x) || PyBytes_Check(x) || PyByteArray_Check(x)) {
+                Py_XDECREF(x);
+                Py_DECREF(row);
+                goto fail;
+            }
+            m[4 * i + j] = PyFloat_AsDouble(x);
+            Py_DECREF(x);
+            if (m[4 * i + j] == -1.0 && PyErr_Occurred()) {
+                Py_DECREF(row);
+                goto fail;
+            }
+        }
+        Py_DECREF(row);
+    }
+    return 1;
+fail:
+    PyErr_Clear();
+    return 0;
+}
+
+/* The first three rows of a 4x4 (or 3x4) matrix: a float64 C-contiguous buffer, else read as nested
+ * sequences; 0 if neither works (no error set: the caller takes the Python path). */
+static int read_matrix(PyObject *obj, double *m)
+{
+    Py_buffer view;
+    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyErr_Clear();
+        return read_nested(obj, m);
+    }
+    int ok = view.format != NULL && strcmp(view.format, "d") == 0 && view.ndim == 2 && view.shape[0] >= 3 &&
+             view.shape[1] == 4;
+    if (ok)
+        memcpy(m, view.buf, 12 * sizeof(double));
+    PyBuffer_Release(&view);
+    return ok ? 1 : read_nested(obj, m);
+}
+
+static int read_vector(PyObject *obj, double *v, Py_ssize_t n)
+{
+    Py_buffer view;
+    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyErr_Clear();
+        return 0;
+    }
+    int ok = view.format != NULL && strcmp(view.format, "d") == 0 && view.ndim == 1 && view.shape[0] == n;
+    if (ok)
+        memcpy(v, view.buf, n * sizeof(double));
+    PyBuffer_Release(&view);
+    return ok;
+}
+
+static PyObject *joints_tuple(const double *q)
+{
+    PyObject *t = PyTuple_New(DOF);
+    if (t == NULL)
+        return NULL;
+    for (int j = 0; j < DOF; j++) {
+        PyObject *x = PyFloat_FromDouble(q[j]);
+        if (x == NULL) {
+            Py_DECREF(t);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(t, j, x);
+    }
+    return t;
+}
+
+/* opw_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_opw._solve_one, or None */
+static PyObject *opw_solve(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *matrix;
+    double hint, m[12], q[8][DOF];
+    int index[8];
+    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    if (!read_matrix(matrix, m))
+        Py_RETURN_NONE;
+    int n = opw_solve_one(k->c, m, hint, 0, index, q);
+    PyObject *out = PyList_New(n);
+    if (out == NULL)
+        return NULL;
+    for (int i = 0; i < n; i++) {
+        PyObject *t = joints_tuple(q[i]);
+        PyObject *pair = t == NULL ? NULL : Py_BuildValue("(iN)", index[i], t);
+        if (pair == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        PyList_SET_ITEM(out, i, pair);
+    }
+    return out;
+}
+
+/* opw_solve_batch(kernel, matrices, hints, out, ok): matrices (N, 4, 4), hints (N,) wrapped,
+ * out (N, 8, 6) float64 and ok (N, 8) bool written; unreachable branches NaN and False. */
+static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *mats_obj, *hints_obj, *out_obj, *ok_obj;
+    if (!PyArg_ParseTuple(args, "OOOOO", &capsule, &mats_obj, &hints_obj, &out_obj, &ok_obj))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    Py_buffer mats, hints, out, ok;
+    if (PyObject_GetBuffer(mats_obj, &mats, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+        return NULL;
+    if (PyObject_GetBuffer(hints_obj, &hints, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyBuffer_Release(&mats);
+        return NULL;
+    }
+    if (PyObject_GetBuffer(out_obj, &out, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) < 0) {
+        PyBuffer_Release(&mats);
+        PyBuffer_Release(&hints);
+        return NULL;
+    }
+    if (PyObject_GetBuffer(ok_obj, &ok, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) < 0) {
+        PyBuffer_Release(&mats);
+        PyBuffer_Release(&hints);
+        PyBuffer_Release(&out);
+        return NULL;
+    }
+    Py_ssize_t n = mats.len / (Py_ssize_t)(16 * sizeof(double));
+    PyObject *result = NULL;
+    if (strcmp(mats.format, "d") || strcmp(hints.format, "d") || strcmp(out.format, "d") ||
+        mats.len != n * 16 * (Py_ssize_t)sizeof(double) || hints.len != n * (Py_ssize_t)sizeof(double) ||
+        out.len != n * 48 * (Py_ssize_t)sizeof(double) || ok.len != n * 8 || ok.itemsize != 1) {
+        PyErr_SetString(PyExc_ValueError, "opw_solve_batch: float64 (N,4,4), (N,), (N,8,6) and bool (N,8) expected");
+        goto done;
+    }
+    const double *m = mats.buf, *h = hints.buf;
+    double *q = out.buf;
+    unsigned char *valid = ok.buf;
+    Py_BEGIN_ALLOW_THREADS
+    double sol[8][DOF];
+    int index[8];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        int found = opw_solve_one(k->c, m + 16 * i, h[i], 1, index, sol);
+        double *dest = q + 48 * i;
+        unsigned char *flags = valid + 8 * i;
+        for (int b = 0; b < 48; b++)
+            dest[b] = NAN;
+        memset(flags, 0, 8);
+        for (int s = 0; s < found; s++) {
+            memcpy(dest + DOF * index[s], sol[s], sizeof(sol[s]));
+            flags[index[s]] = 1;
+        }
+    }
+    Py_END_ALLOW_THREADS
+    result = Py_None;
+    Py_INCREF(result);
+done:
+    PyBuffer_Release(&mats);
+    PyBuffer_Release(&hints);
+    PyBuffer_Release(&out);
+    PyBuffer_Release(&ok);
+    return result;
+}
+
+/* -- dedupe, turns, sort -------------------------------------------------------------------------- */
+
+/* round(x, 8) == round(y, 8) as Python decides it: the correctly rounded decimals (printf rounds the
+ * exact binary value, half to even, as CPython's dtoa does); -0.0 equals 0.0. */
+static int same_rounded(double x, double y)
+{
+    char a[64], b[64];
+    snprintf(a, sizeof a, "%.8f", x);
+    snprintf(b, sizeof b, "%.8f", y);
+    const char *pa = a, *pb = b;
+    if (strcmp(a, "-0.00000000") == 0)
+        pa = a + 1;
+    if (strcmp(b, "-0.00000000") == 0)
+        pb = b + 1;
+    return strcmp(pa, pb) == 0;
+}
+
+/* Robot._same_solution */
+static int same_solution(const double *a, const double *b)
+{
+    for (int j = 0; j < DOF; j++) {
+        if (fabs(a[j] - b[j]) > 2e-8)
+            return 0;
+    }
+    for (int j = 0; j < DOF; j++) {
+        if (!same_rounded(a[j], b[j]))
+            return 0;
+    }
+    return 1;
+}
+
+typedef struct {
+    double *q;     /* n * DOF */
+    int *code;
+    Py_ssize_t n, cap;
+} Rows;
+
+static int rows_add(Rows *rows, const double *q, int code)
+{
+    if (rows->n == rows->cap) {
+        Py_ssize_t cap = rows->cap ? 2 * rows->cap : 64;
+        double *nq = realloc(rows->q, sizeof(double) * DOF * cap);
+        if (nq == NULL)
+            return -1;
+        rows->q = nq;
+        int *nc = realloc(rows->code, sizeof(int) * cap);
+        if (nc == NULL)
+            return -1;
+        rows->code = nc;
+        rows->cap = cap;
+    }
+    memcpy(rows->q + DOF * rows->n, q, sizeof(double) * DOF);
+    rows->code[rows->n++] = code;
+    return 0;
+}
+
+static void rows_free(Rows *rows)
+{
+    free(rows->q);
+    free(rows->code);
+}
+
+typedef struct {
+    double *v;
+    Py_ssize_t n, cap;
+} Options;
+
+static int options_add(Options *o, double v)
+{
+    if (o->n == o->cap) {
+        Py_ssize_t cap = o->cap ? 2 * o->cap : 16;
+        double *nv = realloc(o->v, sizeof(double) * cap);
+        if (nv == NULL)
+            return -1;
+        o->v = nv, o->cap = cap;
+    }
+    o->v[o->n++] = v;
+    return 0;
+}
+
+static Py_ssize_t bisect_right(const double *a, Py_ssize_t n, double x)
+{
+    Py_ssize_t lo = 0, hi = n;
+    while (lo < hi) {
+        Py_ssize_t mid = (lo + hi) / 2;
+        if (x < a[mid])
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return lo;
+}
+
+/* The options of one value on one axis, as turns_of_each finds them: 0 if none, else their number
+ * (written to o). */
+static int axis_options(const Axis *axis, double value, Options *o)
+{
+    o->n = 0;
+    if (axis->finite) {
+        Py_ssize_t at = bisect_right(axis->cuts, axis->ncuts, value);
+        int kind = axis->kind[at];
+        if (kind == OPT_ONE)
+            return options_add(o, value + axis->values[axis->start[at]]) < 0 ? -1 : 1;
+        if (kind == OPT_MANY) {
+            for (Py_ssize_t i = 0; i < axis->count[at]; i++) {
+                if (options_add(o, value + axis->values[axis->start[at] + i]) < 0)
+                    return -1;
+            }
+            return (int)o->n;
+        }
+        if (kind == OPT_NONE)
+            return 0;
+    }
+    if (!isfinite(value))
+        return 0;
+    if (!axis->finite)
+        return options_add(o, value) < 0 ? -1 : 1;
+    const double lo = axis->lo, hi = axis->hi, hi_t = axis->hi_t;
+    double k = ceil((axis->lo_t - value) / TWO_PI);
+    while (value + TWO_PI * k <= hi_t) {
+        double v = value + TWO_PI * k;
+        v = lo > v ? lo : v;
+        if (options_add(o, hi < v ? hi : v) < 0)
+            return -1;
+        k += 1.0;
+    }
+    return (int)o->n;
+}
+
+/* turns_of_each: every turn of each base solution within the limits, in order (the last axis
+ * turning fastest); wrist_per_row: the label's wrist bit from each turned row's axis 5 (UR) instead
+ * of the base label (OPW). */
+static int expand_turns(const Kernel *k, const Rows *base, int wrist_per_row, Rows *out)
+{
+    Options opt[DOF] = {{0}};
+    int status = -1;
+    for (Py_ssize_t r = 0; r < base->n; r++) {
+        const double *q = base->q + DOF * r;
+        int counts[DOF], none = 0;
+        for (int j = 0; j < DOF; j++) {
+            int found = axis_options(&k->axis[j], q[j], &opt[j]);
+            if (found < 0)
+                goto done;
+            if (found == 0) {
+                none = 1;
+                break;
+            }
+            counts[j] = found;
+        }
+        if (none)
+            continue;
+        int at[DOF] = {0};
+        for (;;) {
+            double turned[DOF];
+            for (int j = 0; j < DOF; j++)
+                turned[j] = opt[j].v[at[j]];
+            int code = base->code[r];
+            if (wrist_per_row)
+                code = (code & 6) + (k->flip_sign * turned[4] + k->flip_offset < 0.0);
+            if (rows_add(out, turned, code) < 0)
+                goto done;
+            int j = DOF - 1;
+            while (j >= 0 && ++at[j] == counts[j])
+                at[j--] = 0;
+            if (j < 0)
+                break;
+        }
+    }
+    status = 0;
+done:
+    for (int j = 0; j < DOF; j++)
+        free(opt[j].v);
+    return status;
+}
+
+/* robot._nearest_first's order: by squared distance to near, summed axis after axis; stable. */
+static int nearest_order(const Rows *rows, const double *near, Py_ssize_t *order)
+{
+    Py_ssize_t n = rows->n;
+    double *dist = malloc(sizeof(double) * (n + 1));
+    Py_ssize_t *tmp = malloc(sizeof(Py_ssize_t) * (n + 1));
+    if (dist == NULL || tmp == NULL) {
+        free(dist);
+        free(tmp);
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const double *q = rows->q + DOF * i;
+        double d0 = q[0] - near[0], d1 = q[1] - near[1], d2 = q[2] - near[2], d3 = q[3] - near[3],
+               d4 = q[4] - near[4], d5 = q[5] - near[5];
+        dist[i] = d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3 + d4 * d4 + d5 * d5;
+        order[i] = i;
+    }
+    /* bottom-up merge sort: the left run wins ties (as Python's sort, which compares with < only) */
+    for (Py_ssize_t width = 1; width < n; width *= 2) {
+        for (Py_ssize_t lo = 0; lo < n; lo += 2 * width) {
+            Py_ssize_t mid = lo + width < n ? lo + width : n, hi = lo + 2 * width < n ? lo + 2 * width : n;
+            Py_ssize_t i = lo, j = mid, t = lo;
+            while (i < mid && j < hi)
+                tmp[t++] = dist[order[j]] < dist[order[i]] ? order[j++] : order[i++];
+            while (i < mid)
+                tmp[t++] = order[i++];
+            while (j < hi)
+                tmp[t++] = order[j++];
+        }
+        memcpy(order, tmp, sizeof(Py_ssize_t) * n);
+    }
+    free(dist);
+    free(tmp);
+    return 0;
+}
+
+/* The answer: sorted, (bytearray of n * 6 float64, tuple of labels); unsorted, ([q tuples], [labels]). */
+static PyObject *answer(const Kernel *k, const Rows *rows, const double *near, int sort)
+{
+    Py_ssize_t n = rows->n;
+    for (int i = 0; i < 8; i++) {
+        if (k->labels[i] == NULL) {
+            PyErr_SetString(PyExc_ValueError, "the kernel has no branch labels");
+            return NULL;
+        }
+    }
+    if (!sort) {
+        PyObject *joints = PyList_New(n), *labels = PyList_New(n);
+        if (joints == NULL || labels == NULL) {
+            Py_XDECREF(joints);
+            Py_XDECREF(labels);
+            return NULL;
+        }
+        for (Py_ssize_t i = 0; i < n; i++) {
+            PyObject *t = joints_tuple(rows->q + DOF * i);
+            if (t == NULL) {
+                Py_DECREF(joints);
+                Py_DECREF(labels);
+                return NULL;
+            }
+            PyList_SET_ITEM(joints, i, t);
+            PyObject *label = k->labels[rows->code[i] & 7];
+            Py_INCREF(label);
+            PyList_SET_ITEM(labels, i, label);
+        }
+        return Py_BuildValue("(NN)", joints, labels);
+    }
+    Py_ssize_t *order = malloc(sizeof(Py_ssize_t) * (n + 1));
+    if (order == NULL)
+        return PyErr_NoMemory();
+    if (n > 1) {
+        if (nearest_order(rows, near, order) < 0) {
+            free(order);
+            return PyErr_NoMemory();
+        }
+    }
+    else if (n == 1) {
+        order[0] = 0;
+    }
+    PyObject *joints = PyByteArray_FromStringAndSize(NULL, (Py_ssize_t)sizeof(double) * DOF * n);
+    PyObject *labels = PyTuple_New(n);
+    if (joints == NULL || labels == NULL) {
+        free(order);
+        Py_XDECREF(joints);
+        Py_XDECREF(labels);
+        return NULL;
+    }
+    double *dest = (double *)PyByteArray_AS_STRING(joints);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        memcpy(dest + DOF * i, rows->q + DOF * order[i], sizeof(double) * DOF);
+        PyObject *label = k->labels[rows->code[order[i]] & 7];
+        Py_INCREF(label);
+        PyTuple_SET_ITEM(labels, i, label);
+    }
+    free(order);
+    return Py_BuildValue("(NN)", joints, labels);
+}
+
+/* opw_ik(kernel, matrix, near, within_limits, sort): Robot._ik_opw (and, sorted, _nearest_first) for
+ * one pose; None if matrix or near is not a float64 buffer of the expected shape. */
+static PyObject *opw_ik(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *matrix, *near_obj;
+    int within_limits, sort;
+    if (!PyArg_ParseTuple(args, "OOOpp", &capsule, &matrix, &near_obj, &within_limits, &sort))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    if (within_limits && !k->has_axes) {
+        PyErr_SetString(PyExc_ValueError, "the kernel has no turn axes");
+        return NULL;
+    }
+    double m[12], near[DOF], q[8][DOF];
+    int index[8];
+    if (!read_matrix(matrix, m) || !read_vector(near_obj, near, DOF))
+        Py_RETURN_NONE;
+    int found = opw_solve_one(k->c, m, wrap(near[3]), 0, index, q);
+    double base_q[8 * DOF];
+    int base_code[8];
+    Rows base = {base_q, base_code, 0, 8};
+    for (int s = 0; s < found; s++) {
+        const double *cand = q[s];
+        int duplicate = 0;
+        for (Py_ssize_t i = 0; i < base.n && !duplicate; i++) {
+            const double *kept = base_q + DOF * i;
+            duplicate = fabs(cand[3] - kept[3]) <= 2e-8 && fabs(cand[2] - kept[2]) <= 2e-8 &&
+                        same_solution(cand, kept);
+        }
+        if (duplicate)
+            continue;
+        memcpy(base_q + DOF * base.n, cand, sizeof(double) * DOF);
+        base_code[base.n++] = k->arm_bits[index[s]] + (k->flip_sign * cand[4] + k->flip_offset < 0.0);
+    }
+    if (!within_limits)
+        return answer(k, &base, near, sort);
+    Rows all = {NULL, NULL, 0, 0};
+    PyObject *result = NULL;
+    if (expand_turns(k, &base, 0, &all) < 0)
+        PyErr_NoMemory();
+    else
+        result = answer(k, &all, near, sort);
+    rows_free(&all);
+    return result;
+}
+
+/* turns(kernel, rows, codes, near, sort): turns_of_each over given base solutions (sequences of 6
+ * floats) with their codes, the wrist bit of each turned row from its axis 5 (Robot._ik_ur), then
+ * sorted nearest first or not; None if near is not a float64 vector of 6. */
+static PyObject *turns(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *rows_obj, *codes_obj, *near_obj;
+    int sort;
+    if (!PyArg_ParseTuple(args, "OOOOp", &capsule, &rows_obj, &codes_obj, &near_obj, &sort))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    if (!k->has_axes) {
+        PyErr_SetString(PyExc_ValueError, "the kernel has no turn axes");
+        return NULL;
+    }
+    double near[DOF];
+    if (!read_vector(near_obj, near, DOF))
+        Py_RETURN_NONE;
+    PyObject *rows_fast = PySequence_Fast(rows_obj, "rows");
+    if (rows_fast == NULL)
+        return NULL;
+    PyObject *codes_fast = PySequence_Fast(codes_obj, "codes");
+    if (codes_fast == NULL) {
+        Py_DECREF(rows_fast);
+        return NULL;
+    }
+    Rows base = {NULL, NULL, 0, 0}, all = {NULL, NULL, 0, 0};
+    PyObject *result = NULL;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(rows_fast);
+    if (PySequence_Fast_GET_SIZE(codes_fast) != n) {
+        PyErr_SetString(PyExc_ValueError, "turns: one code per row");
+        goto done;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double q[DOF];
+        if (read_doubles(PySequence_Fast_GET_ITEM(rows_fast, i), q, DOF, "a row of joints") < 0)
+            goto done;
+        long code = PyLong_AsLong(PySequence_Fast_GET_ITEM(codes_fast, i));
+        if (code == -1 && PyErr_Occurred())
+            goto done;
+        if (rows_add(&base, q, (int)code) < 0) {
+            PyErr_NoMemory();
+            goto done;
+        }
+    }
+    if (expand_turns(k, &base, 1, &all) < 0) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    result = answer(k, &all, near, sort);
+done:
+    rows_free(&base);
+    rows_free(&all);
+    Py_DECREF(rows_fast);
+    Py_DECREF(codes_fast);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"kernel", (PyCFunction)(void (*)(void))make_kernel, METH_VARARGS | METH_KEYWORDS,
+     "kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None): the "
+     "constants of OpwGeometry.scalars (or None), ik_opw.turn_axes, axis 5's controller sign and offset, "
+     "the (shoulder, elbow) code bits of the 8 OPW branches and the 8 Branch labels by code."},
+    {"opw_solve", opw_solve, METH_VARARGS, "opw_solve(kernel, matrix, hint): ik_opw._solve_one, or None."},
+    {"atan2_batch", atan2_batch, METH_VARARGS, "atan2_batch(y, x, out): the batch's atan2, for the tests."},
+    {"opw_solve_batch", opw_solve_batch, METH_VARARGS,
+     "opw_solve_batch(kernel, matrices, hints, out, ok): ik_opw.solve_batch into out and ok."},
+    {"opw_ik", opw_ik, METH_VARARGS,
+     "opw_ik(kernel, matrix, near, within_limits, sort): Robot.ik's OPW path for one pose, or None."},
+    {"turns", turns, METH_VARARGS,
+     "turns(kernel, rows, codes, near, sort): turns_of_each and the nearest-first order, or None."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_ikkernel",
+                                    "The compiled IK kernel of olp.robot (issue 15).", -1, methods,
+                                    NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__ikkernel(void) { return PyModule_Create(&module); }
