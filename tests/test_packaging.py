@@ -30,7 +30,7 @@ import zipfile  # noqa: E402
 import pytest  # noqa: E402
 
 QT = ("pyside6", "pyside6-essentials", "shiboken6", "pyqtgraph", "pyopengl")
-SOURCES = ("pyproject.toml", "README.md", "olp", "postprocessors", "robots", "cells")
+SOURCES = ("pyproject.toml", "setup.py", "README.md", "olp", "postprocessors", "robots", "cells")
 
 
 def _norm(name: str) -> str:
@@ -79,7 +79,8 @@ def _build_wheel(tmp_path) -> Path:
     source = tmp_path / "source"
     for name in SOURCES:
         if (REPO / name).is_dir():
-            shutil.copytree(REPO / name, source / name, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+            shutil.copytree(REPO / name, source / name,  # (the checkout's built kernel left out: the wheel builds its own)
+                            ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.so", "*.pyd"))
         else:
             source.mkdir(exist_ok=True)
             shutil.copy2(REPO / name, source / name)
@@ -135,6 +136,7 @@ def test_the_wheel_installs_headless_into_a_fresh_environment(tmp_path):
                     "olp/sim/report_schema.json", "olp/data/cells/collision_demo/cell.xml",
                     "olp/data/robots/kuka_kr6_r900_sixx/robot.urdf"):
         assert shipped in names, shipped
+    assert [n for n in names if n.startswith("olp/robot/_ikkernel.")], "the compiled IK kernel is not in the wheel"
     requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
     assert "Name: olp-robotics" in meta
     dists = _closure(requires)
@@ -162,9 +164,11 @@ def test_the_wheel_installs_headless_into_a_fresh_environment(tmp_path):
         return subprocess.run(list(args), cwd=work, env=env, capture_output=True, text=True, timeout=600)
 
     probe = run(str(python), "-c", "import importlib.util as u, olp; print(olp.__file__); "
-                "print([m for m in ('PySide6', 'pyqtgraph', 'OpenGL', 'postprocessors') if u.find_spec(m)])")
+                "print([m for m in ('PySide6', 'pyqtgraph', 'OpenGL', 'postprocessors') if u.find_spec(m)]); "
+                "from olp.robot import native; print(native.kernel is not None)")
     assert probe.returncode == 0, probe.stderr
     assert str(env_dir) in probe.stdout.splitlines()[0] and probe.stdout.splitlines()[1] == "[]"
+    assert probe.stdout.splitlines()[2] == "True", "the wheel's IK kernel does not import"
     result = run(olp, "demo-cells", "cells")
     assert result.returncode == 0, result.stderr
     result = run(olp, "check", "cells/collision_demo", "deburr_naive", "--junit", "naive.xml", "--quiet")
