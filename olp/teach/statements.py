@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from olp.cell.model import FLANGE
+from olp.cell.model import FLANGE, WORLD
 from olp.geometry import Pose
 from olp.program.instructions import MOVES, Circ, Comment, Lin, Ptp, Spline, targets_of
 from olp.program.targets import CartesianTarget, JointTarget, PointRef
@@ -49,6 +49,7 @@ class TaughtPath:
     issues: list[Issue]
     reach: ReachResult
     world: np.ndarray  # (P, 4, 4) TCP poses in world, as taught (tool turn included)
+    ext: np.ndarray | None = None  # the external axes (SI) it was taught at: where the program has them
 
     @property
     def ok(self) -> bool:
@@ -85,25 +86,28 @@ def teach_curve(curve: Curve, frame: str, program, cell, settings: TeachSettings
                 trajectory=None) -> TaughtPath:
     """Statements that take the program's robot along `curve` (coordinates in cell frame `frame`),
     to be inserted at `index` (default: the end). `trajectory`: the program's plan, if there is
-    one (olp.motion.Trajectory): the path starts from the joints it took at the move before."""
-    from olp.motion.resolve import TargetResolver
+    one (olp.motion.Trajectory): the path starts from the joints it took at the move before.
+    A robot with external axes is taught where the program has them at `index` (the plan's
+    values at the move before, else olp.motion.external_rules'): a frame on a positioner and
+    the robot base on a track stand where those axes put them."""
     from olp.robot.library import load_robot
 
     index = len(program.instructions) if index is None else max(0, min(index, len(program.instructions)))
     placement = cell.robot(program.robot)
     robot = load_robot(placement.model)
     tool = tool or tool_before(program, cell, index)
-    near = joints_before(program, cell, robot, placement, index, trajectory)
+    stand = Standing.at(program, cell, placement, robot, index, trajectory)
+    near = joints_before(program, cell, robot, placement, index, trajectory, stand.resolver())
     # base^-1 @ frame, and tcp^-1: a flange pose is left @ tcp_pose @ right
-    resolver = TargetResolver.for_cell(cell, placement.base, robot)
-    left, right = resolver.frame_in_base(frame), resolver.tool_inverse(tool)
+    left = stand.express(Pose(), placement.name, frame).matrix
+    right = stand.resolver().tool_inverse(tool)
     best = None
-    up = tuple(cell.frame_pose(frame).inv().matrix[:3, :3] @ np.array([0.0, 0.0, 1.0]))  # world up in the frame
+    up = tuple(stand.express(Pose(), frame).rotation[:, 2])  # world up in the frame
     groups = [[plan]] if plan is not None else _plans(curve, settings.path, up)
     for group in groups:
         for candidate in group:
             names = point_names(program, settings.prefix, candidate.roles)
-            found = _solve(robot, cell, placement, candidate, names, frame, tool, near, left, right, settings)
+            found = _solve(robot, stand, candidate, names, frame, tool, near, left, right, settings)
             if best is None or len(found[0].problems) < len(best[1][0].problems):
                 best = (candidate, found, names)
             if found[0].ok or _seam_out_of_reach(candidate, *found):
@@ -114,8 +118,8 @@ def teach_curve(curve: Curve, frame: str, program, cell, settings: TeachSettings
     points = _targets(plan, names, frame, result, samples)
     instructions = _instructions(plan, names, settings, tool)
     issues = _issues(plan, names, samples, result.problems)
-    world = cell.frame_pose(frame).matrix @ spun(plan.poses, result.spin)
-    return TaughtPath(plan, frame, tool, points, instructions, issues, result, world)
+    world = stand.express(Pose(), WORLD, frame).matrix @ spun(plan.poses, result.spin)
+    return TaughtPath(plan, frame, tool, points, instructions, issues, result, world, stand.ext)
 
 
 APPROACH_SCALES = (1.0, 0.6, 0.3)  # of the asked approach and retract distances, tried in this order
@@ -164,7 +168,7 @@ def _seam_out_of_reach(plan: SeamPlan, result: ReachResult, samples: PathSamples
     return any(p.kind == "reach" and p.index in seam for p in result.problems)
 
 
-def _solve(robot, cell, placement, plan, names, frame, tool, near, left, right, settings):
+def _solve(robot, stand, plan, names, frame, tool, near, left, right, settings):
     samples = path_samples(plan)
 
     def flange_of(spin: float) -> np.ndarray:
@@ -172,13 +176,64 @@ def _solve(robot, cell, placement, plan, names, frame, tool, near, left, right, 
 
     def verify(result: ReachResult) -> list[PointProblem]:
         points = _targets(plan, names, frame, result, samples)
-        return _planning_problems(robot, cell, placement, plan, names, points, settings.path, tool, result, samples)
+        return _planning_problems(robot, stand.resolver(points), plan, names, settings.path, tool, result, samples)
 
     return solve_path(robot, flange_of, near, settings.reach, verify if settings.verify else None,
                       steps=samples.planner_steps()), samples
 
 
 # -- what the program has before the insertion point --------------------------------------------
+
+
+@dataclass(frozen=True)
+class Standing:
+    """Where the cell stands at the insertion point: the robot's external axes `ext` (SI, None
+    for a robot without any) and what follows from them, the frames on a positioner and the base
+    on a track (`express`, `resolver`)."""
+
+    cell: object
+    placement: object
+    robot: object
+    ext: np.ndarray | None = None
+    tree: object = None
+
+    @classmethod
+    def at(cls, program, cell, placement, robot, index: int, trajectory=None) -> Standing:
+        """The external axes where the moves before line `index` leave them: the plan's
+        (`trajectory`, when given and it has them), else the program's (its targets' ext, its
+        rules: olp.motion.external_rules.resolve_external); home before the first move."""
+        if not placement.external_mechanisms:
+            return cls(cell, placement, robot)
+        from olp.motion.external_rules import resolve_external
+
+        tree = cell.kinematics()
+        moves = [k for k in range(min(index, len(program.instructions))) if isinstance(program.instructions[k], MOVES)]
+        planned = getattr(trajectory, "target_ext", None) or {}
+        if moves and moves[-1] in planned:
+            ext = np.asarray(planned[moves[-1]], dtype=float)
+        else:
+            ext = resolve_external(program, cell, placement, strict=False).before(index)
+        return cls(cell, placement, robot, np.array(ext, dtype=float), tree)
+
+    @property
+    def axes(self) -> dict | None:
+        """{mechanism: joint values} at `ext` (None: no external axes)."""
+        return None if self.ext is None else self.tree.axes_of(self.placement.name, self.ext)
+
+    def express(self, pose: Pose, frame: str, given_in: str | None = None) -> Pose:
+        """Cell.express with the mechanisms where they stand (a robot's name: its base)."""
+        return self.cell.express(pose, frame, given_in, self.axes, tree=self.tree)
+
+    def resolver(self, points=None):
+        """The target resolver with the frames and the robot base where they stand."""
+        from olp.motion.resolve import TargetResolver
+
+        if self.ext is None:
+            return TargetResolver.for_cell(self.cell, self.placement.base, self.robot, points)
+        from olp.motion.external import resolver_at
+
+        return resolver_at(self.cell, self.placement, self.robot, self.ext, points)
+
 
 
 def tool_before(program, cell, index: int) -> str:
@@ -192,10 +247,11 @@ def tool_before(program, cell, index: int) -> str:
     return cell.tools[0].name if cell.tools else FLANGE
 
 
-def joints_before(program, cell, robot, placement, index: int, trajectory=None) -> np.ndarray:
+def joints_before(program, cell, robot, placement, index: int, trajectory=None, resolver=None) -> np.ndarray:
     """The joints the robot stands at before line `index`: those the planner took at the last
     target before it (`trajectory`, the program's plan, when given and it has them), else that
-    target's taught joints, else its solution."""
+    target's taught joints, else its solution (through `resolver`, default the cell's frames and
+    the placement's base: `Standing.resolver` where external axes have them)."""
     from olp.motion.resolve import TargetResolver
 
     for k in range(min(index, len(program.instructions)) - 1, -1, -1):
@@ -211,7 +267,8 @@ def joints_before(program, cell, robot, placement, index: int, trajectory=None) 
         if isinstance(target, CartesianTarget):
             if target.joints_hint is not None and len(target.joints_hint) == robot.dof:
                 return np.asarray(target.joints_hint, dtype=float)
-            flange = TargetResolver.for_cell(cell, placement.base).flange(target, ins.tool)
+            resolver = resolver or TargetResolver.for_cell(cell, placement.base)
+            flange = resolver.flange(target, ins.tool)
             result = robot.ik(flange, branch=target.branch)
             if result:
                 return result.best
@@ -278,16 +335,16 @@ def _instructions(plan: SeamPlan, names, settings: TeachSettings, tool: str) -> 
     return out
 
 
-def _planning_problems(robot, cell, placement, plan, names, points, path: PathSettings, tool, result,
+def _planning_problems(robot, resolver, plan, names, path: PathSettings, tool, result,
                        samples: PathSamples) -> list[PointProblem]:
-    """Plan the moves after the first from the first point's joints; a MotionError becomes a
-    problem at the point the failing move goes to."""
-    from olp.motion import TargetResolver, plan_instructions
+    """Plan the moves after the first from the first point's joints (`resolver`: the taught
+    points, the frames and the base where they stand); a MotionError becomes a problem at the
+    point the failing move goes to."""
+    from olp.motion import plan_instructions
     from olp.motion.errors import MotionError
 
     settings = TeachSettings(path=path, comment=False, verify=False)
     moves = _instructions(plan, names, settings, tool)[1:]
-    resolver = TargetResolver.for_cell(cell, placement.base, robot, points)
     try:
         plan_instructions(robot, moves, start=result.joints[samples.at_pose[plan.moves[0].targets[-1]]],
                           resolver=resolver)
