@@ -148,7 +148,7 @@ def check_path(cell, program, path: JointPath, options: CheckOptions | None = No
         return found
 
     issues = [_planning_warning(program, w) for w in planning_warnings]
-    issues += timed("reach", _reach, cell, program, path)  # planners may arrive in another configuration
+    issues += timed("reach", _reach, cell, program, path)  # the plan's joints, the targets it lacks solved
     issues += timed("joint_limit", motion_checks.joint_limit_issues, robot, path, options.joint_margin, where)
     issues += timed("joint_speed", motion_checks.speed_issues, robot, path, options.speed_tolerance, where)
     issues += timed("singularity", motion_checks.singularity_issues, robot, path, options.singularity, where)
@@ -285,7 +285,8 @@ def _reach(cell, program, path) -> list[Issue]:
         span = path.span(index) if path is not None else None
         return {"instruction": index, "time": span[0] if span else None, "source": _source(program, index)}
 
-    return reach_issues(program, cell, placement, _robot(placement), where)
+    solutions = path.solutions if path is not None else None  # the planner's joints at the targets
+    return reach_issues(program, cell, placement, _robot(placement), where, solutions)
 
 
 def _where(program, path: JointPath):

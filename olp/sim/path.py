@@ -1,6 +1,7 @@
-"""What the checks need from a planned trajectory: times, joints, the instruction of each sample and
-the gripper events. `JointPath.from_trajectory` adapts `olp.motion`'s Trajectory; tests build one
-directly. Between samples the joints are taken to move linearly.
+"""What the checks need from a planned trajectory: times, joints, the instruction of each sample,
+the gripper events and the planner's joint solution at each target slot. `JointPath.from_trajectory`
+adapts `olp.motion`'s Trajectory; tests build one directly. Between samples the joints are taken
+to move linearly.
 """
 
 from __future__ import annotations
@@ -32,6 +33,9 @@ class JointPath:
     # descriptions (olp.cell.kinematics); None for a robot without them
     ext: np.ndarray | None = field(default=None, repr=False)
     external_axes: tuple = ()
+    # the planner's joint solution per (instruction, target slot) (olp.motion.trajectory's
+    # JointSolution): the reach check reads these instead of solving the targets again
+    solutions: dict = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
@@ -80,7 +84,8 @@ class JointPath:
         if not events:
             events = derive_gripper_events(path, program)
         return cls(path.t, path.q, path.instruction, tuple(events), path.qd, path.qdd, segments,
-                   getattr(trajectory, "ext", None), tuple(getattr(trajectory, "external_axes", ()) or ()))
+                   getattr(trajectory, "ext", None), tuple(getattr(trajectory, "external_axes", ()) or ()),
+                   dict(getattr(trajectory, "solutions", None) or {}))
 
 
 def _gripper_events(events, program) -> list[GripperEvent]:

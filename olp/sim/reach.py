@@ -1,6 +1,9 @@
 """Can the robot reach every target of a program, in the configuration the target asks for?
 
-Pure kinematics (no trajectory needed), so it also runs when planning fails. For a target that is
+Pure kinematics (no trajectory needed), so it also runs when planning fails; where a plan is at
+hand, the planner's joints at a target (`JointPath.solutions`) show it reached as programmed
+without solving it again (a CIRC's auxiliary point, passed with the path's orientation, and the
+targets the plan lacks are solved). For a target that is
 not reachable as asked, the issue lists the configurations that do reach it (branch, KUKA S/T,
 ABB cf and the axis values), or says that only the joint limits or the workspace are in the way.
 """
@@ -17,9 +20,15 @@ from olp.program.targets import CartesianTarget, JointTarget, PointRef
 from olp.issues import Issue
 
 
-def reach_issues(program, cell, placement, robot, where) -> list[Issue]:
-    """One issue per instruction target the robot cannot take as programmed."""
-    issues, seen = [], {}
+PLANNED_TOL = 1e-7  # m (and rotation matrix entries): planned joints this near a target's flange reach it
+
+
+def reach_issues(program, cell, placement, robot, where, solutions=None) -> list[Issue]:
+    """One issue per instruction target the robot cannot take as programmed. `solutions`: the
+    planner's joint solution per (instruction, target slot) (`JointPath.solutions`): a target whose
+    planned joints put the flange on it, within the joint limits and in the configuration it asks
+    for, is reached as programmed; only the targets the plan has no such joints for are solved."""
+    slots, targets = [], {}
     resolver = TargetResolver.for_cell(cell, placement.base, robot)
     external = None
     if getattr(placement, "external_mechanisms", ()):  # a track or positioner: where the axes are then
@@ -46,17 +55,59 @@ def reach_issues(program, cell, placement, robot, where) -> list[Issue]:
             target = program.resolve(ref)
             name = f"point {ref.name!r}" if isinstance(ref, PointRef) else f"target {k + 1}"
             key = (name, id(target), getattr(ins, "tool", None), ext_key)  # a point used twice is solved once
-            if key not in seen:
-                if isinstance(target, JointTarget):
-                    seen[key] = _joint_target(robot, target, name)
-                else:
-                    seen[key] = _cartesian_target(here, robot, target, ins.tool, name)
-            issue = None if seen[key] is None else (seen[key][0], dict(seen[key][1]))
-            if issue is not None:
-                message, details = issue
-                details["target"] = ref.name if isinstance(ref, PointRef) else k
-                issues.append(Issue("error", "reach", message, **where(index), details=details))
+            slots.append((index, k, ref, key))
+            targets.setdefault(key, (here, target, getattr(ins, "tool", None), name))
+    seen = dict.fromkeys(_planned(robot, targets, slots, solutions or {}))  # reached by the plan: no issue
+    issues = []
+    for index, k, ref, key in slots:
+        if key not in seen:
+            here, target, tool, name = targets[key]
+            if isinstance(target, JointTarget):
+                seen[key] = _joint_target(robot, target, name)
+            else:
+                seen[key] = _cartesian_target(here, robot, target, tool, name)
+        if seen[key] is not None:
+            message, details = seen[key][0], dict(seen[key][1])
+            details["target"] = ref.name if isinstance(ref, PointRef) else k
+            issues.append(Issue("error", "reach", message, **where(index), details=details))
     return issues
+
+
+def _planned(robot, targets: dict, slots: list, solutions: dict) -> set:
+    """The keys of the Cartesian targets a planned solution reaches as programmed: forward
+    kinematics of the planned joints (all at once) puts the flange on the target's flange pose,
+    the joints are within their limits, and their configuration code (the planner's, from
+    `Robot.branch`) and axis values have the branch and flags the target asks for (what `Robot.ik`
+    with them would find)."""
+    from olp.robot import choice
+    from olp.robot.batch import flange_poses
+
+    keys, planned = [], []
+    for index, k, _, key in slots:
+        solution = solutions.get((index, k))
+        if solution is not None and isinstance(targets[key][1], CartesianTarget) \
+                and len(solution.joints) == robot.dof:
+            keys.append(key)
+            planned.append(solution)
+    if not keys:
+        return set()
+    q = np.array([s.joints for s in planned], dtype=float)
+    inside = np.all((q >= robot.lower) & (q <= robot.upper), axis=1).tolist()
+    flanges = flange_poses(robot.chain, q)
+    out = set()
+    for key, solution, q_one, flange, ok in zip(keys, planned, q, flanges, inside):
+        if not ok or key in out:
+            continue
+        here, target, tool, _ = targets[key]
+        if np.max(np.abs(flange[:3] - here.flange(target, tool)[:3])) > PLANNED_TOL:
+            continue  # (a CIRC's auxiliary point is passed with the path's orientation, not its own)
+        if target.branch is not None and solution.code != target.branch.code:
+            continue
+        if target.flags is not None and not choice.allows_one(
+                choice.rules_of(target.flags, robot.dof), solution.code, robot.to_controller_deg(q_one).tolist()):
+            continue  # (the flags as Robot.ik judges them, with the configuration code the planner recorded)
+        out.add(key)
+    return out
 
 
 def _joint_target(robot, target: JointTarget, name: str):
