@@ -166,7 +166,7 @@ class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
         self.properties_dock = self._dock("properties", "Properties", self.properties, right, front=True)
         self.plots_dock = self._dock("plots", "Plots", self.plots, bottom, front=True)
         self.checks_dock = self._dock("checks", "Checks", self.checks, bottom, tab_with="plots")
-        self.curves = CurvePanel(self.holder, self.view, self)
+        self.curves = CurvePanel(self.holder, self.view, self, simulation=self.simulation)
         self.curves_dock = self._dock("curves", "Curves", self.curves, right, tab_with="properties")
         # at the bottom: a third tab on the narrow right side would cut every tab's title short
         self.history = HistoryPanel(self.holder, self)
