@@ -7,8 +7,10 @@ path options, see the path and the tool frames live, and create the program stat
 With "Pick edges" on, the edge under the mouse is highlighted; a click picks it, Shift+click
 extends the path along tangent-continuous edges (and joins edges that meet the path). Dragging
 still turns the view. All geometry comes from olp.teach; "Create statements" runs
-`teach_curve` in a worker thread and inserts the result after the selected line as one undo
-step. Points the robot cannot take are listed, and nothing is inserted unless asked.
+olp.session.curves (`teach_curve`) in a worker thread, from the joints the window's plan took
+before the insertion point when that plan is of the program as it is (`simulation`: the
+window's SimulationDriver), and inserts the result after the selected line as one undo step.
+Points the robot cannot take are listed, and nothing is inserted unless asked.
 """
 
 from __future__ import annotations
@@ -49,11 +51,12 @@ class CurvePanel(QtWidgets.QWidget):
     path_changed = Signal()
     statements_created = Signal(int, int)  # first inserted line, number of lines
 
-    def __init__(self, source, view, parent=None) -> None:
+    def __init__(self, source, view, parent=None, simulation=None) -> None:
         super().__init__(parent)
         self.holder = source if hasattr(source, "replaced") else None
         self._fixed_doc = None if self.holder is not None else source
         self.view = view
+        self.simulation = simulation  # its `result` (services.PlanResult): the plan teaching starts from
         self._bodies: dict = {}  # name -> olp.teach.picking.PickableBody
         self.body: str | None = None
         self.vertex_path: list[int] = []
@@ -501,7 +504,7 @@ class CurvePanel(QtWidgets.QWidget):
 
     def create_statements(self) -> None:
         """Check the path against the robot in a worker thread; insert it if every point is fine."""
-        from olp.session import snapshot
+        from olp.session import curves, snapshot
 
         doc = self.doc
         if doc is None or self.curve is None or self._task is not None:
@@ -510,8 +513,9 @@ class CurvePanel(QtWidgets.QWidget):
         index = self.insert_index()
         self._forget_result()
         self.summary.setText("Checking reach…")
-        self._task = Task(_teach_job, self.curve, self.body_edges(self.body).frame, frozen.program, frozen.cell,
-                          self.settings(), index)
+        planned = curves.plan_for(frozen, getattr(self.simulation, "result", None))
+        self._task = Task(curves.teach, frozen, self.curve, self.body_edges(self.body).frame, self.settings(), index,
+                          planned)
         self._task.finished.connect(lambda result: self._taught(result, frozen.version, index))
         self._task.failed.connect(self._failed)
         self._update_buttons()
@@ -579,9 +583,3 @@ class CurvePanel(QtWidgets.QWidget):
         ready = self.doc is not None and self.plan is not None and self._task is None
         self.create_button.setEnabled(ready)
         self.reverse_button.setEnabled(bool(self.vertex_path))
-
-
-def _teach_job(curve, frame, program, cell, settings, index, progress=None, cancelled=None):
-    from olp.teach import teach_curve
-
-    return teach_curve(curve, frame, program, cell, settings, index=index)

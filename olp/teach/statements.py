@@ -50,6 +50,8 @@ class TaughtPath:
     reach: ReachResult
     world: np.ndarray  # (P, 4, 4) TCP poses in world, as taught (tool turn included)
     ext: np.ndarray | None = None  # the external axes (SI) it was taught at: where the program has them
+    start: np.ndarray | None = None  # the joints the robot stands at before the path (rad)
+    start_from: str = "home"  # where those come from, in words ("the planned joints of line 4")
 
     @property
     def ok(self) -> bool:
@@ -72,13 +74,13 @@ class TaughtPath:
 
     def choices(self) -> str:
         """What was chosen for the user, in words: the turn about tool Z, the arm configuration,
-        tool X, the approach and retract."""
+        tool X, the approach and retract, and the joints the path starts from."""
         tool = self.plan.tool
         branch = self.branch
         arm = f"{branch.shoulder}/{branch.elbow}/{branch.wrist}" if branch is not None else "none reachable"
         heading = {"path": "along the travel", "fixed": "held fixed"}.get(tool.heading if tool else "", "auto")
         return (f"turn about tool Z {math.degrees(self.spin):+.0f} deg, arm {arm}, tool X {heading}, "
-                f"{self.plan.lead_in()}")
+                f"{self.plan.lead_in()}; from {self.start_from}")
 
 
 def teach_curve(curve: Curve, frame: str, program, cell, settings: TeachSettings = TeachSettings(), *,
@@ -97,7 +99,7 @@ def teach_curve(curve: Curve, frame: str, program, cell, settings: TeachSettings
     robot = load_robot(placement.model)
     tool = tool or tool_before(program, cell, index)
     stand = Standing.at(program, cell, placement, robot, index, trajectory)
-    near = joints_before(program, cell, robot, placement, index, trajectory, stand.resolver())
+    near, start = start_before(program, cell, robot, placement, index, trajectory, stand.resolver())
     # base^-1 @ frame, and tcp^-1: a flange pose is left @ tcp_pose @ right
     left = stand.express(Pose(), placement.name, frame).matrix
     right = stand.resolver().tool_inverse(tool)
@@ -119,7 +121,7 @@ def teach_curve(curve: Curve, frame: str, program, cell, settings: TeachSettings
     instructions = _instructions(plan, names, settings, tool)
     issues = _issues(plan, names, samples, result.problems)
     world = stand.express(Pose(), WORLD, frame).matrix @ spun(plan.poses, result.spin)
-    return TaughtPath(plan, frame, tool, points, instructions, issues, result, world, stand.ext)
+    return TaughtPath(plan, frame, tool, points, instructions, issues, result, world, stand.ext, near, start)
 
 
 APPROACH_SCALES = (1.0, 0.6, 0.3)  # of the asked approach and retract distances, tried in this order
@@ -252,6 +254,11 @@ def joints_before(program, cell, robot, placement, index: int, trajectory=None, 
     target before it (`trajectory`, the program's plan, when given and it has them), else that
     target's taught joints, else its solution (through `resolver`, default the cell's frames and
     the placement's base: `Standing.resolver` where external axes have them)."""
+    return start_before(program, cell, robot, placement, index, trajectory, resolver)[0]
+
+
+def start_before(program, cell, robot, placement, index: int, trajectory=None, resolver=None) -> tuple[np.ndarray, str]:
+    """`joints_before` and where they come from, in words ("the planned joints of line 4")."""
     from olp.motion.resolve import TargetResolver
 
     for k in range(min(index, len(program.instructions)) - 1, -1, -1):
@@ -260,20 +267,20 @@ def joints_before(program, cell, robot, placement, index: int, trajectory=None, 
             continue
         planned = _planned(trajectory, k)
         if planned is not None and len(planned) == robot.dof:
-            return planned
+            return planned, f"the planned joints of line {k + 1}"
         target = program.resolve(targets_of(ins)[-1])
         if isinstance(target, JointTarget) and len(target.joints) == robot.dof:
-            return np.asarray(target.joints, dtype=float)
+            return np.asarray(target.joints, dtype=float), f"the joints of line {k + 1}"
         if isinstance(target, CartesianTarget):
             if target.joints_hint is not None and len(target.joints_hint) == robot.dof:
-                return np.asarray(target.joints_hint, dtype=float)
+                return np.asarray(target.joints_hint, dtype=float), f"the taught joints of line {k + 1}"
             resolver = resolver or TargetResolver.for_cell(cell, placement.base)
             flange = resolver.flange(target, ins.tool)
             result = robot.ik(flange, branch=target.branch)
             if result:
-                return result.best
+                return result.best, f"the point of line {k + 1} solved"
         break
-    return np.asarray(robot.home, dtype=float)
+    return np.asarray(robot.home, dtype=float), "home"
 
 
 def _planned(trajectory, instruction: int) -> np.ndarray | None:

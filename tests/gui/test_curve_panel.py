@@ -40,7 +40,7 @@ def open_panel(make_window, cell_copy, qtbot):
     from olp.gui.curve_panel import CurvePanel
 
     window = make_window(cell_copy("kuka_arc_welding"), "weld_seams")
-    panel = CurvePanel(window.holder, window.view)
+    panel = CurvePanel(window.holder, window.view, simulation=window.simulation)
     dock = window.add_dock("curves", "Curve Teaching", panel)
     dock.show()
     dock.raise_()
@@ -87,6 +87,7 @@ def test_pick_a_seam_extend_it_and_create_statements(make_window, cell_copy, sho
     panel.create_button.click()
     qtbot.waitUntil(lambda: not panel.busy, timeout=20000)
     assert "Inserted at line 5" in panel.summary.text(), panel.summary.text()
+    assert "from the planned joints of line 4" in panel.summary.text()  # the window's plan, not solved again
     inserted = doc.program.instructions[4:4 + 5]
     assert [type(i).__name__ for i in inserted] == ["Comment", "Ptp", "Lin", "Lin", "Lin"]
     assert len(doc.program.instructions) == lines + 5
