@@ -13,6 +13,7 @@ the mm and degrees a pendant or a file shows.
     tree.frame_matrix("part_frame", {"positioner1": [0.3, 1.2]})   # 4x4 in world
     tree.robot_base("r1", tree.axes_of("r1", ext))                 # the robot's base in world
     cell.express(pose, "part_frame", axes=tree.axes_of("r1", ext), tree=tree)  # a world pose there
+    cell.express(tcp, "part_frame", "r1", tree.axes_of("r1", ext), tree=tree)   # a TCP in r1's base there
 """
 
 from __future__ import annotations
