@@ -15,6 +15,7 @@ from olp.program import JointTarget, Program
 from olp.program.targets import ExternalValues
 from olp.robot.library import load_robot
 from olp.teach import MeshEdges, TeachSettings, body_mesh, insert_into_program, teach_curve
+from olp.teach.polyline import Curve
 from olp.teach.statements import Standing
 from tests.conftest import REPO
 
@@ -88,3 +89,21 @@ def test_the_axes_at_the_insertion_point_come_from_the_plan_else_from_the_progra
     weld = load_cell(REPO / "cells" / "kuka_arc_welding")
     plain = weld.robot()
     assert Standing.at(program, weld, plain, load_robot(plain.model), 2).ext is None  # no external axes
+
+
+def test_a_curve_is_taught_from_the_base_where_the_track_has_the_robot():
+    cell = load_cell(REPO / "cells" / "track_handling")
+    robot = load_robot(cell.robot("r1").model)
+    tree = cell.kinematics()
+    q = np.radians([0, 20, 10, 0, 60, 0])
+    program = Program("taught", robot="r1")
+    program.ptp(program.point("out", JointTarget(tuple(q), ext=ExternalValues((2.5,), ("mm",)))), tool="vacuum")
+    base = tree.robot_base("r1", tree.axes_of("r1", [2.5]))  # 2.5 m along the track from its home
+    tcp = cell.tool("vacuum").tcp.matrix
+    below = (base @ robot.fk_matrix(q) @ tcp)[:3, 3] - [0.0, 0.0, 0.15]
+    line = Curve(np.array([below, below + [0.1, 0.0, 0.0]]), np.array([[[0, 0, 1], [0, 0, 1]]]))
+    taught = teach_curve(line, "world", program, cell, TeachSettings())
+    assert taught.ok, [i.message for i in taught.issues]
+    assert np.allclose(taught.ext, [2.5]) and taught.start_from == "the joints of line 1"
+    for point, world in zip(taught.points.values(), taught.world):
+        assert np.allclose(base @ robot.fk_matrix(np.array(point.joints_hint)) @ tcp, world, atol=1e-7)
