@@ -148,7 +148,7 @@ def check_path(cell, program, path: JointPath, options: CheckOptions | None = No
         return found
 
     issues = [_planning_warning(program, w) for w in planning_warnings]
-    issues += timed("reach", _reach, cell, program, path)  # the plan's joints, the targets it lacks solved
+    issues += timed("reach", _reach, cell, program, path, robot)  # the plan's joints, the targets it lacks solved
     issues += timed("joint_limit", motion_checks.joint_limit_issues, robot, path, options.joint_margin, where)
     issues += timed("joint_speed", motion_checks.speed_issues, robot, path, options.speed_tolerance, where)
     issues += timed("singularity", motion_checks.singularity_issues, robot, path, options.singularity, where)
@@ -235,9 +235,9 @@ def _collision_issues(cell, program, path, options, progress, report) -> list[Is
 
 def _joint_reach(world) -> np.ndarray:
     """Per joint, how far the farthest point it moves is from its axis (for the sampling check)."""
-    from olp.sim.bounds import ArmBounds
+    from olp.sim.bounds import arm_bounds
 
-    bounds = ArmBounds(world.robot)
+    bounds = arm_bounds(world.robot)  # (kept: robots do not change)
     points = np.vstack([p for p in bounds.link_points().values() if len(p)])
     return bounds.coefficients(points, world.robot.dof)
 
@@ -278,7 +278,7 @@ def _report(cell, program) -> CheckReport:
     return CheckReport(cell=cell.name, program=program.name, robot=placement.name)
 
 
-def _reach(cell, program, path) -> list[Issue]:
+def _reach(cell, program, path, robot=None) -> list[Issue]:
     placement = cell.robot(program.robot)
 
     def where(index):
@@ -286,7 +286,7 @@ def _reach(cell, program, path) -> list[Issue]:
         return {"instruction": index, "time": span[0] if span else None, "source": _source(program, index)}
 
     solutions = path.solutions if path is not None else None  # the planner's joints at the targets
-    return reach_issues(program, cell, placement, _robot(placement), where, solutions)
+    return reach_issues(program, cell, placement, robot or _robot(placement), where, solutions)
 
 
 def _where(program, path: JointPath):

@@ -20,6 +20,7 @@ the steps small all along a seam. Against every other body the whole tool counts
 
 from __future__ import annotations
 
+import hashlib
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
@@ -36,6 +37,7 @@ CLEAR, NEAR, CONTACT = 0, 1, 2
 EARLY = 0.5  # a pair may be measured this fraction of its period early
 BATCH = 40  # due times of this many pairs or more are found in one numpy search
 MEMO_SIZE = 512  # entries kept in World.memo
+PATH_MEMO = "swept path"  # World.memo's entry for the path swept last (`_derived`)
 
 
 @dataclass(frozen=True)
@@ -124,18 +126,27 @@ class _Sweeper:
         self.bounds = arm_bounds(world.robot)
         self.link_points = self.bounds.link_points()
         self.steps = np.abs(np.diff(path.q, axis=0))  # |dq| per sample interval
-        self.frames = _moving_frames(world.robot.chain, path.q, progress, float(path.t[0]))  # per joint
+        # what the path alone gives (moving frames, motion bounds), kept on the World (`_derived`)
+        self.derived = _derived(world, path)
         self.home_frames = segment_frames(world.robot.chain, np.zeros((1, world.robot.dof)))  # q = 0
         self.times = path.t.tolist()
         self.t_array = path.t
         # per phase: bound key -> cumulative list, its id -> the same as an array
         self._cumulative: dict = {}
         self._arrays: dict = {}
-        self._whole: dict = {}  # bound key -> its cumulative array along the whole path
-        self._turns: dict = {}  # segment -> per-interval quantities of its frame (`_summed`)
+        self._whole: dict = self.derived["whole"]  # bound key -> its cumulative array along the whole path
+        self._turns: dict = self.derived["turns"]  # segment -> per-interval quantities of its frame (`_summed`)
         self._carried: dict = {}  # pair -> its state at the end of the last phase
         self.episodes: list[Episode] = []
         self.states = self.queries = 0
+
+    @property
+    def frames(self):
+        """`moving_frames` of the whole path, per joint (computed when a motion bound first needs them)."""
+        if "frames" not in self.derived:
+            path = self.path
+            self.derived["frames"] = _moving_frames(self.world.robot.chain, path.q, self.progress, float(path.t[0]))
+        return self.derived["frames"]
 
     def run(self, phases) -> SweepResult:
         self.world.reset()  # parts where the cell puts them, none gripped
@@ -363,9 +374,25 @@ class _Sweeper:
 
     def _deepen(self, k: int, episode: Episode, now: float) -> None:
         """Make the episode's depth its deepest in this phase up to `now` (within
-        `depth_tolerance`); the state is left at `now`."""
+        `depth_tolerance`); the state is left at `now`. The search's answer is kept on the World
+        (`_deepest_key`: a warm check of the same path finds it there)."""
         reach, member = self.reach[k], self.pairs[k].a
+        start = max(episode.start, self.t0)
+        known = (episode.time, episode.distance) if start <= episode.time <= now else None
+        key = self._deepest_key(k, start, now, known)
+        found = self.world.memo.get(key)
+        if found is None:
+            found = self.world.memo[key] = self._deepest(k, member, start, now, known)
+        time, searched, distance, point = found
+        if searched < episode.distance and point is not None:
+            episode.distance, episode.time, episode.point = distance, time, point
+        self.reach[k] = reach
+        self._set(now)
 
+    def _deepest(self, k: int, member, start: float, now: float, known) -> tuple:
+        """(time, distance found by the search, distance measured there with the whole state in
+        place, point on a (None: not measured, or the boxes said enough)) of the pair's deepest
+        moment between `start` and `now`; not measured again if it is no deeper than `known`."""
         def measure(time: float) -> float:
             # the pair alone is measured: only its moving member is put in place, and no box gap
             # is asked for (within an episode the pair is never farther apart than a contact
@@ -377,17 +404,30 @@ class _Sweeper:
         def motion(a: float, b: float) -> float:
             return self._motion_at(k, b) - self._motion_at(k, a)
 
-        start = max(episode.start, self.t0)
-        known = (episode.time, episode.distance) if start <= episode.time <= now else None
-        time, distance, _ = deepest(measure, motion, start, now, self.o.depth_tolerance, known=known)
-        if distance < episode.distance:
-            self._set(time)
-            self.reach[k] = self.max_reach[k]
-            distance, point = self._measure(k)
-            if point is not None:
-                episode.distance, episode.time, episode.point = distance, time, point
-        self.reach[k] = reach
-        self._set(now)
+        time, searched, _ = deepest(measure, motion, start, now, self.o.depth_tolerance, known=known)
+        if known is not None and searched >= known[1]:
+            return time, searched, None, None  # nothing deeper than what the episode has
+        self._set(time)
+        self.reach[k] = self.max_reach[k]
+        distance, point = self._measure(k)
+        return time, searched, distance, point
+
+    def _deepest_key(self, k: int, start: float, now: float, known) -> tuple:
+        """Everything `_deepest` depends on: the pair, where the cell's parts are and what is
+        gripped how, the interval, the path's samples and the pair's motion bounds over it, and
+        the options; the same key gives the same answer."""
+        times, i0 = self.times, self.i0
+        last = len(times) - 1
+        lo = max(min(bisect_right(times, start), last) - 1, 0)
+        hi = max(min(bisect_right(times, now), last), lo + 1)
+        cumulative = self._arrays[id(self.cumulative[k])]
+        world = self.world
+        if len(world.memo) > MEMO_SIZE:
+            world.memo.clear()
+        return ("deepest", _ids(self.pairs[k]), tuple(sorted(world.gripped.items())),
+                tuple(sorted(world.part_poses.items())), start, now, known, self.max_reach[k],
+                self.o.depth_tolerance, self.path.t[lo:hi + 1].tobytes(), self.path.q[lo:hi + 1].tobytes(),
+                cumulative[max(lo - i0, 0):hi - i0 + 1].tobytes())
 
     def _motion_at(self, k: int, time: float) -> float:
         """Pair k's cumulative motion bound at `time` (joints linear between samples)."""
@@ -411,14 +451,17 @@ class _Sweeper:
         sample from the phase's first `i0` to its last `i1`."""
         if key not in self._cumulative:
             i0, i1 = self.i0, self.i1
-            if key[-1] is None:  # the same all along the path: summed once
-                if key not in self._whole:
-                    self._whole[key] = self._summed(pair, key, 0, len(self.times) - 1)
-                array = self._whole[key][i0:i1 + 1]
-            else:  # a gripped part's: only while it is held
-                array = self._summed(pair, key, i0, i1)
-            self._cumulative[key] = cumulative = array.tolist()
-            self._arrays[id(cumulative)] = array
+            kept = self.derived["phases"].get((key, i0, i1))
+            if kept is None:
+                if key[-1] is None:  # the same all along the path: summed once
+                    if key not in self._whole:
+                        self._whole[key] = self._summed(pair, key, 0, len(self.times) - 1)
+                    array = self._whole[key][i0:i1 + 1]
+                else:  # a gripped part's: only while it is held
+                    array = self._summed(pair, key, i0, i1)
+                kept = self.derived["phases"][(key, i0, i1)] = (array.tolist(), array)
+            self._cumulative[key], array = kept
+            self._arrays[id(kept[0])] = array
         return self._cumulative[key]
 
     def _summed(self, pair: Pair, key: tuple, i0: int, i1: int) -> np.ndarray:
@@ -518,6 +561,24 @@ class _Sweeper:
         w0, w1 = cumulative[i - 1], cumulative[i]
         s = 0.0 if w1 <= w0 else (target - w0) / (w1 - w0)
         return max(time, t[i0 + i - 1] + s * (t[i0 + i] - t[i0 + i - 1]))
+
+
+def _derived(world: World, path: JointPath) -> dict:
+    """What the sweep derives from the path alone, kept on the World for the path it swept last
+    (a warm check of the same path, as a test suite or a re-check without edits makes, reads them):
+    the moving frames, each bound key's cumulative motion bound along the whole path ("whole")
+    and per phase ("phases", with the list the searches read), the frames' turns ("turns"). The
+    key is the path's samples themselves (a digest of their bytes) and the World's robot; the
+    World's own geometry is fixed."""
+    digest = hashlib.blake2b(digest_size=20)
+    for array in (path.t, path.q):
+        digest.update(repr(array.shape).encode())
+        digest.update(np.ascontiguousarray(array).tobytes())
+    key = digest.digest()
+    kept = world.memo.get(PATH_MEMO)
+    if kept is None or kept[0] != key:
+        kept = world.memo[PATH_MEMO] = (key, {"whole": {}, "turns": {}, "phases": {}})
+    return kept[1]
 
 
 def _ids(pair: Pair) -> tuple:
