@@ -9,9 +9,9 @@
  * own; numpy's sin and cos may differ from libm's by an ulp). Build with -ffp-contract=off: a fused
  * multiply-add would change the last bits against the Python code.
  *
- * No numpy C API: matrices come in and joints go out through the buffer protocol (float64,
- * C-contiguous); a buffer of another layout makes the call return None and the caller takes the
- * Python path.
+ * No numpy C API: matrices come in and joints go out through the buffer protocol (float64; a
+ * single pose's matrix may also be nested sequences); an input the kernel does not take makes the
+ * call return None and the caller takes the Python path.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -496,31 +496,43 @@ fail:
 
 /* The first three rows of a 4x4 (or 3x4) matrix: a float64 C-contiguous buffer, else read as nested
  * sequences; 0 if neither works (no error set: the caller takes the Python path). */
+/* A float64 element of a strided buffer */
+static double element(const Py_buffer *view, Py_ssize_t i, Py_ssize_t j)
+{
+    double x;
+    const char *at = (const char *)view->buf + i * view->strides[0] + (view->ndim > 1 ? j * view->strides[1] : 0);
+    memcpy(&x, at, sizeof x);
+    return x;
+}
+
 static int read_matrix(PyObject *obj, double *m)
 {
     Py_buffer view;
-    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+    if (PyObject_GetBuffer(obj, &view, PyBUF_RECORDS_RO) < 0) {
         PyErr_Clear();
         return read_nested(obj, m);
     }
     int ok = view.format != NULL && strcmp(view.format, "d") == 0 && view.ndim == 2 && view.shape[0] >= 3 &&
              view.shape[1] == 4;
-    if (ok)
-        memcpy(m, view.buf, 12 * sizeof(double));
+    for (Py_ssize_t i = 0; ok && i < 3; i++) {
+        for (Py_ssize_t j = 0; j < 4; j++)
+            m[4 * i + j] = element(&view, i, j);
+    }
     PyBuffer_Release(&view);
     return ok ? 1 : read_nested(obj, m);
 }
 
+/* A float64 vector of n (any strides); 0 if obj is not one (no error set). */
 static int read_vector(PyObject *obj, double *v, Py_ssize_t n)
 {
     Py_buffer view;
-    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+    if (PyObject_GetBuffer(obj, &view, PyBUF_RECORDS_RO) < 0) {
         PyErr_Clear();
         return 0;
     }
     int ok = view.format != NULL && strcmp(view.format, "d") == 0 && view.ndim == 1 && view.shape[0] == n;
-    if (ok)
-        memcpy(v, view.buf, n * sizeof(double));
+    for (Py_ssize_t i = 0; ok && i < n; i++)
+        v[i] = element(&view, i, 0);
     PyBuffer_Release(&view);
     return ok;
 }

@@ -320,8 +320,12 @@ class Robot:
             return kernel.opw_ik(self._native_kernel, target, near, within_limits, sort)
         if not within_limits or len(near) != 6:
             return None
-        base = self._ur_base(target, near)
-        return kernel.turns(self._native_kernel, [q for q, _ in base], [b.code & 6 for _, b in base], near, sort)
+        return self._ur_turns(self._ur_base(target, near), near, sort)
+
+    def _ur_turns(self, base, near, sort: bool):
+        """The compiled turns of the UR base solutions (the wrist label of each turned row from its A5)."""
+        return native.kernel.turns(self._native_kernel, [q for q, _ in base], [b.code & 6 for _, b in base],
+                                   near, sort)
 
     def _ik_opw(self, target, near, within_limits) -> tuple[list[tuple[float, ...]], list[Branch]]:
         """Every solution (each base solution's turns within the limits, in turn order) and its label."""
@@ -355,8 +359,7 @@ class Robot:
         if not within_limits:
             return [q for q, _ in base], [b for _, b in base]
         if native.kernel is not None and len(near) == 6:
-            found = native.kernel.turns(self._native_kernel, [q for q, _ in base], [b.code & 6 for _, b in base],
-                                        near, False)
+            found = self._ur_turns(base, near, False)
             if found is not None:
                 return found
         rows, arms = ik_opw.turns_of_each([q for q, _ in base], [b.code & 6 for _, b in base], self._turn_axes)

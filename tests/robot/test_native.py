@@ -144,8 +144,10 @@ def test_filters_and_other_inputs_give_the_python_answer():
     m = r.fk_matrix(q)
     flags = r.config_flags(q)
     calls = [dict(), dict(branch=Branch("front", "up", "noflip")), dict(flags=flags.kuka), dict(flags=flags.abb),
-             dict(near=[0, 0, 0, 0, 0, 0]), dict(near=(q * 1.1).tolist())]
-    inputs = [m, m.tolist(), np.asfortranarray(m), m.astype(np.float32).astype(float), r.fk(q), m[:3]]
+             dict(near=[0, 0, 0, 0, 0, 0]), dict(near=(q * 1.1).tolist()), dict(near=np.stack([q, q], axis=1)[:, 0]),
+             dict(near=np.repeat(q, 2)[::2])]
+    inputs = [m, m.tolist(), np.asfortranarray(m), m.astype(np.float32), m.astype(int), r.fk(q), m[:3],
+              np.tile(m, (1, 2))[:, ::2]]
     for call in calls:
         for pose in inputs:
             compiled = r.ik(pose, **call)
