@@ -15,7 +15,6 @@ import numpy as np
 from scipy.interpolate import PPoly
 
 from olp.geometry import flange_of, matrix_to_quat
-from olp.geometry.rotations import quat_canonical, quat_conjugate, quat_multiply, quat_normalize
 from olp.motion.curves import joined_spline
 from olp.issues import Issue
 from olp.motion.errors import ConfigurationChange, NoIkSolution, ZeroLengthMove
@@ -109,8 +108,9 @@ class MovePath:
         return d / np.linalg.norm(d)
 
     def _joint_rate(self, u: float, robot) -> np.ndarray:
-        q = self.q_at(np.array([u]))
-        _, jac = tcp_jacobian_one(robot.chain, q[0], self.tool)
+        # at the ends the samples themselves (the spline through them passes them; no spline needed)
+        q = self.q[0] if u == 0.0 else self.q[-1] if u == 1.0 else self.q_at(np.array([u]))[0]
+        _, jac = tcp_jacobian_one(robot.chain, q, self.tool)
         h = 1e-6
         lo, hi = max(u - h, 0.0), min(u + h, 1.0)
         ends = self.geometry.matrices(np.array([lo, hi]))
@@ -167,7 +167,6 @@ class Orientation:
     def __init__(self, mode: str, r_start, r_end, turn_axis=None, turn_angle: float = 0.0) -> None:
         self.mode = mode
         self.r_start, self.r_end = np.asarray(r_start, float), np.asarray(r_end, float)
-        self.q_start, self.q_end = matrix_to_quat(self.r_start), matrix_to_quat(self.r_end)
         self.turn_axis, self.turn_angle = turn_axis, turn_angle
         if mode == "constant":
             self.angle = abs(turn_angle)
@@ -185,8 +184,8 @@ class Orientation:
                 return None
             axis, total, before = np.asarray(self.turn_axis, float), float(self.turn_angle), False
         else:  # the relative quaternion as quat_slerp takes it: shortest path, angle 2 h <= pi
-            rel = quat_canonical(quat_normalize(quat_multiply(quat_conjugate(quat_normalize(self.q_start)),
-                                                              quat_normalize(self.q_end))))
+            # (the quaternion of r_start^T r_end is conj(q_start) q_end: one conversion, not two)
+            rel = matrix_to_quat(self.r_start.T @ self.r_end)
             v = rel[1:]
             half = math.atan2(float(np.linalg.norm(v)), float(rel[0]))
             if half < 1e-12:
@@ -236,7 +235,7 @@ class MoveGenerator:
         return MoveLimits(ins.speed, acc, self.options.orientation_speed)
 
     def start_pose(self, request: MoveRequest) -> np.ndarray:
-        return self.robot.fk_matrix(request.q_start) @ request.tool
+        return flange_poses(self.robot.chain, request.q_start[None])[0] @ request.tool  # (the batch FK: quicker)
 
     def check_length(self, path: CartesianPath) -> None:
         if path.length < ZERO_LENGTH and path.angle < ZERO_LENGTH:

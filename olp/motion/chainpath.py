@@ -39,8 +39,8 @@ def per_sample_limits(robot, pieces, override):
         tcp = lim.tcp_speed * override if p.cartesian else math.inf
         ori = lim.orientation_speed * override if p.cartesian else math.inf
         tcp_acc = lim.tcp_acceleration * override**2 if p.cartesian else math.inf
-        rows.append(np.tile(np.concatenate([vel, acc, [tcp, ori, tcp_acc], jerk]), (len(p.q), 1)))
-    return np.vstack(rows)
+        rows.append(np.concatenate([vel, acc, [tcp, ori, tcp_acc], jerk]))
+    return np.repeat(np.array(rows), [len(p.q) for p in pieces], axis=0)
 
 class ChainPath:
     """The chain's samples joined into one joint path over its joint-space arc length s."""

@@ -10,7 +10,8 @@ from math import comb
 
 import numpy as np
 from scipy.interpolate import CubicSpline, PPoly
-from scipy.linalg import solve_banded
+from scipy.linalg import LinAlgError
+from scipy.linalg.lapack import dgtsv
 
 
 def hermite_coefficients(p_start, p_target, v_start, v_target, t_e: float):
@@ -153,14 +154,23 @@ def joined_spline(x, y, slopes: dict[int, np.ndarray]) -> PPoly:
         if j - 1 >= 0:
             ab[2, j - 1] = 0.0
         rhs[j] = m
-    m = solve_banded((1, 1), ab, rhs) if n > 2 else np.array([fixed[0], fixed[n - 1]])
+    m = _tridiagonal(ab, rhs) if n > 2 else np.array([fixed[0], fixed[n - 1]])
     c = np.empty((4, n - 1, y.shape[1]))
     hh = h[:, None]
     c[0] = (m[:-1] + m[1:] - 2.0 * delta) / hh**2
     c[1] = (3.0 * delta - 2.0 * m[:-1] - m[1:]) / hh
     c[2] = m[:-1]
     c[3] = y[:-1]
-    return PPoly(c, x)
+    return PPoly.construct_fast(c, x)  # (x rises strictly: the checks of PPoly() cost more than the spline)
+
+
+def _tridiagonal(ab, rhs) -> np.ndarray:
+    """scipy.linalg.solve_banded((1, 1), ab, rhs) without its checks: the LAPACK routine it calls
+    for one band either side (gtsv), on the same diagonals, so the same numbers."""
+    *_, m, info = dgtsv(ab[2, :-1], ab[1], ab[0, 1:], rhs)
+    if info > 0:
+        raise LinAlgError("singular matrix")
+    return m
 
 
 def _end_slope(x, y, j: int) -> np.ndarray:

@@ -128,7 +128,7 @@ class _Planner:
         except (KeyError, ValueError) as err:
             message = err.args[0] if err.args else str(err)
             raise self._locate(MotionError(message, hint="check the program against the cell"), i) from None
-        if self.chain and not np.allclose(tool, self.chain[-1].tool):
+        if self.chain and tool is not self.chain[-1].tool and not np.allclose(tool, self.chain[-1].tool):
             self._warn("zone_ignored", "the tool changes: the move before stops exactly", self.chain[-1].index)
             self._flush()
         generator = GENERATORS[type(ins)](self.robot, self.options)

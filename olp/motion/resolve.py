@@ -48,6 +48,7 @@ class TargetResolver:
         self._base_inv = base.inv().matrix
         self._in_base: dict[str, np.ndarray] = {}
         self._tool_inv: dict[str, np.ndarray] = {}
+        self._tool: dict[str, np.ndarray] = {}
 
     @classmethod
     def from_cell(cls, robot, program, cell, placement) -> TargetResolver:
@@ -61,9 +62,14 @@ class TargetResolver:
         return cls(robot, points, tools, frames, base)
 
     def tool(self, name: str) -> np.ndarray:
-        if name not in self.tools:
-            raise KeyError(f"unknown tool {name!r} (known: {', '.join(self.tools)})")
-        return self.tools[name].matrix
+        """The tool's TCP in the flange frame (4x4; one array per tool and resolver: do not change it)."""
+        matrix = self._tool.get(name)
+        if matrix is None:
+            if name not in self.tools:
+                raise KeyError(f"unknown tool {name!r} (known: {', '.join(self.tools)})")
+            matrix = self._tool[name] = self.tools[name].matrix
+            matrix.flags.writeable = False
+        return matrix
 
     def tool_inverse(self, name: str) -> np.ndarray:
         if name not in self._tool_inv:

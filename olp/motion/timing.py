@@ -18,6 +18,7 @@ smoothed in time so the joint jerk is bounded too (`olp.motion.jerk`).
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from dataclasses import dataclass, field
@@ -102,11 +103,22 @@ class _Path:
 
 def _constraints(path, grid, limits, robot):
     """toppra constraint objects for the speed bound on s'^2 and the acceleration rows."""
+    speed_bound, accelerations = _constraint_classes()
+    return [speed_bound(limits), accelerations(path, limits)]
+
+
+@functools.cache
+def _constraint_classes():
+    """The two constraint classes (made once: toppra is imported on first use)."""
     from toppra.constraint import DiscretizationType, LinearConstraint
 
     class SpeedBound(LinearConstraint):
+        def __init__(self, limits):
+            super().__init__()
+            self.limits = limits
+
         def compute_constraint_params(self, path_, gridpoints):
-            bound = np.column_stack([np.zeros(len(gridpoints)), limits["x_max"]])
+            bound = np.column_stack([np.zeros(len(gridpoints)), self.limits["x_max"]])
             return None, None, None, None, None, None, bound
 
     class Accelerations(LinearConstraint):
@@ -115,12 +127,14 @@ def _constraints(path, grid, limits, robot):
         limits so F and g are the same at every grid point ("identical"): toppra's seidel wrapper
         then sets up all grid points in one matrix product instead of a Python loop over them."""
 
-        def __init__(self):
+        def __init__(self, path, limits):
             super().__init__()
             self.set_discretization_type(DiscretizationType.Interpolation)
             self.identical = True
+            self.path, self.limits = path, limits
 
         def compute_constraint_params(self, path_, gridpoints):
+            path, limits = self.path, self.limits
             scale = 1.0 / limits["a_max"]
             a = np.column_stack([path(gridpoints, 1), limits["p_rate"]]) * scale
             b = np.column_stack([path(gridpoints, 2), limits["p_rate_d"]]) * scale
@@ -132,7 +146,7 @@ def _constraints(path, grid, limits, robot):
             eye = np.eye(2 * m)
             return a2, b2, np.zeros_like(a2), np.vstack([eye, -eye]), np.ones(4 * m), None, None
 
-    return [SpeedBound(), Accelerations()]
+    return SpeedBound, Accelerations
 
 
 def _toppra(path: ChainPath, grid, limits, robot) -> _Parametrisation:

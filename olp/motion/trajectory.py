@@ -110,7 +110,11 @@ class Trajectory:
 
     def __post_init__(self) -> None:
         if self.solutions and not self.target_joints:
-            self.target_joints = {i: self.solution(i).joints for i in sorted({i for i, _ in self.solutions})}
+            last: dict[int, int] = {}  # instruction -> its last slot (Trajectory.solution(i), for all at once)
+            for i, k in self.solutions:
+                if k > last.get(i, -1):
+                    last[i] = k
+            self.target_joints = {i: self.solutions[(i, last[i])].joints for i in sorted(last)}
 
     def solution(self, instruction: int, slot: int = -1) -> JointSolution:
         """The joints and configuration code the planner took at target `slot` of `instruction`
