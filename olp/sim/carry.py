@@ -10,14 +10,29 @@ from __future__ import annotations
 
 from olp.program.instructions import MOVES
 from olp.sim.path import JointPath
-from olp.sim.sweep import Phase
+from olp.sim.sweep import MEMO_SIZE, Phase
 from olp.sim.world import World
 
 REST_GAP = 0.001  # m: a part this close above a surface rests on it
 
 
 def carry_phases(world: World, path: JointPath, program, rest_depth: float) -> list[Phase]:
-    """Contiguous phases from the path's start to its end; the world is left reset."""
+    """Contiguous phases from the path's start to its end; the world is left reset. Kept on the
+    World for what they depend on (the path's samples, events and segments, which instructions
+    are moves, `rest_depth`): a warm check of the same path reads them."""
+    key = ("carry", path.digest(), path.events, path.segments,
+           tuple(isinstance(ins, MOVES) for ins in program.instructions), rest_depth)
+    kept = world.memo.get(key)
+    if kept is None:
+        if len(world.memo) > MEMO_SIZE:
+            world.memo.clear()
+        kept = world.memo[key] = tuple(_phases(world, path, program, rest_depth))  # (leaves it reset)
+    else:
+        world.reset()
+    return list(kept)
+
+
+def _phases(world: World, path: JointPath, program, rest_depth: float) -> list[Phase]:
     t_start, t_end = float(path.t[0]), float(path.t[-1])
     windows = []  # (t0, t1, {part, support})
     moved: dict[int, list[str]] = {}  # event number -> the parts it grips or releases

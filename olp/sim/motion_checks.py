@@ -85,9 +85,22 @@ SINGULARITY_UNITS = {"wrist": ("deg", math.degrees), "shoulder": ("mm", lambda v
                      "elbow": ("deg", math.degrees)}
 
 
+_MEASURED: list = [None]  # (robot, path digest, measures) of the path checked last
+
+
+def measures_of(robot, path: JointPath) -> dict[str, np.ndarray]:
+    """`singularity_measures` of the path's samples; those of the path checked last are kept (a
+    warm check of the same path reads them)."""
+    digest = path.digest()
+    kept = _MEASURED[0]
+    if kept is None or kept[0] is not robot or kept[1] != digest:
+        kept = _MEASURED[0] = (robot, digest, singularity_measures(robot, path.q))
+    return kept[2]
+
+
 def singularity_issues(robot, path: JointPath, tolerances: dict[str, float], where) -> list[Issue]:
     """Warnings where a measure falls below its tolerance (wrist/elbow rad, shoulder m)."""
-    measures = singularity_measures(robot, path.q)
+    measures = measures_of(robot, path)
     issues = []
     for kind, values in measures.items():
         tol = tolerances.get(kind)

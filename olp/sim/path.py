@@ -6,6 +6,7 @@ to move linearly.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,6 +50,15 @@ class JointPath:
         object.__setattr__(self, "q", q)
         object.__setattr__(self, "instruction", instruction)
         object.__setattr__(self, "events", tuple(sorted(self.events, key=lambda e: e.time)))
+
+    def digest(self) -> bytes:
+        """A digest of the samples (times and joints): equal digests, equal samples (what checks
+        derive from the samples alone is kept under it between checks of the same path)."""
+        found = hashlib.blake2b(digest_size=20)
+        for array in (self.t, self.q):
+            found.update(repr(array.shape).encode())
+            found.update(np.ascontiguousarray(array).tobytes())
+        return found.digest()
 
     @property
     def duration(self) -> float:

@@ -20,7 +20,6 @@ the steps small all along a seam. Against every other body the whole tool counts
 
 from __future__ import annotations
 
-import hashlib
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
@@ -201,14 +200,18 @@ class _Sweeper:
         fresh = []
         keys = [(_ids(p), self.margin[k], self.contact[k], bound_keys[k]) for k, p in enumerate(pairs)]
         self.left = np.full(n, np.nan)  # budget (m) left at the phase's last sample, if due later
+        later, budgets = [], []
         for k, key in enumerate(keys):  # a pair that goes on unchanged keeps its state
             state = self._carried.pop(key, None)
             if state is None:
                 fresh.append(k)
             else:
                 self.due[k], self.last[k], self.status[k], self.open[k], self.reach[k], left = state
-                if not np.isnan(left):  # due after the last phase: the budget left from here on
-                    self.due[k] = self._due(k, phase.t0, left)
+                if left == left:  # due after the last phase: the budget left from here on
+                    later.append(k)
+                    budgets.append(float(left))
+        if later:
+            self.due[later] = self._dues(later, phase.t0, budgets)
         self._update_many(np.array(fresh, dtype=int), phase.t0, True)
         now = phase.t0
         while n:
@@ -301,9 +304,7 @@ class _Sweeper:
             if len(ks) >= BATCH:
                 self.due[ks] = self._due_many(ks, time, budget)
             else:  # (numpy's overhead outweighs the loop)
-                due = self.due
-                for k, b in zip(ks.tolist(), budget.tolist()):
-                    due[k] = self._due(k, time, b)
+                self.due[ks] = self._dues(ks.tolist(), time, budget.tolist())
 
     def _update(self, k: int, time: float, first: bool, gap: float | None = None) -> None:
         distance, point = self._measure(k, gap)
@@ -544,6 +545,29 @@ class _Sweeper:
         self.left[ks] = np.where(beyond, target - m[rows, -1], np.nan)
         return due
 
+    def _dues(self, ks: list, time: float, budgets: list) -> list:
+        """`_due` of pairs `ks` with `budgets` (m), at the current state, in a plain loop (the
+        same arithmetic: few pairs at a time, where numpy's per-call cost outweighs the work)."""
+        t, j, i0, i1, cumulatives = self.times, self._index, self.i0, self.i1, self.cumulative
+        t0, t1 = t[j - 1], t[j]
+        s = 0.0 if t1 <= t0 else min(max((time - t0) / (t1 - t0), 0.0), 1.0)
+        j -= i0  # cumulative starts at the phase's first sample
+        out, left, nan = [], [], np.nan
+        for k, budget in zip(ks, budgets):
+            cumulative = cumulatives[k]
+            target = cumulative[j - 1] + s * (cumulative[j] - cumulative[j - 1]) + budget
+            i = bisect_left(cumulative, target, j - 1)
+            if i >= len(cumulative):  # not within the phase: the next one goes on with what is left
+                left.append(target - cumulative[-1])
+                out.append(t[i1])
+                continue
+            left.append(nan)
+            w0, w1 = cumulative[i - 1], cumulative[i]
+            f = 0.0 if w1 <= w0 else (target - w0) / (w1 - w0)
+            out.append(max(time, t[i0 + i - 1] + f * (t[i0 + i] - t[i0 + i - 1])))
+        self.left[ks] = left
+        return out
+
     def _due(self, k: int, time: float, budget: float) -> float:
         """The earliest time after `time` at which pair k may have moved `budget` (m) (at most
         the phase's last sample; then `left` says how much of the budget is left there)."""
@@ -570,11 +594,7 @@ def _derived(world: World, path: JointPath) -> dict:
     and per phase ("phases", with the list the searches read), the frames' turns ("turns"). The
     key is the path's samples themselves (a digest of their bytes) and the World's robot; the
     World's own geometry is fixed."""
-    digest = hashlib.blake2b(digest_size=20)
-    for array in (path.t, path.q):
-        digest.update(repr(array.shape).encode())
-        digest.update(np.ascontiguousarray(array).tobytes())
-    key = digest.digest()
+    key = path.digest()
     kept = world.memo.get(PATH_MEMO)
     if kept is None or kept[0] != key:
         kept = world.memo[PATH_MEMO] = (key, {"whole": {}, "turns": {}, "phases": {}})
