@@ -1,13 +1,14 @@
 """Post-processor benchmark: export time of a 10,000-move program, against a baseline in the same run.
 
-The program (KR 6 R900 sixx in the arc-welding demo cell; IRB 120 in the pick-and-place cell)
+The program (KR 6 R900 sixx in the arc-welding demo cell; IRB 120 in the pick-and-place cell; LR Mate
+200iD in the conveyor cell; UR5e in the UR pick cell)
 mixes PTP, LIN and CIRC moves to Cartesian points given without joints, so every point is solved
 along the program as the planner would. Prints the export time per post-processor and style
 (goal, issue 15: under 0.5 s for 10,000 moves), the fidelity check (read back and solve again) and import separately, and the
 ratio to the baseline: the same points solved one by one with Robot.ik(near=previous) plus
 Robot.config_flags, as a straightforward post-processor would (measured on 1,000 points, scaled).
 
-    .venv/bin/python bench/post.py [--moves N] [--no-structured]
+    .venv/bin/python bench/post.py [--moves N] [--post NAME ...] [--no-structured]
 
 Then a structured demo exported to several languages in one process: the scenarios are
 planned by the first export only.
@@ -105,14 +106,20 @@ def main() -> None:
     parser.add_argument("--moves", type=int, default=10_000)
     parser.add_argument("--no-structured", dest="structured", action="store_false",
                         help="skip the structured export (planned once, shared between languages)")
+    parser.add_argument("--post", action="append", dest="posts", metavar="NAME",
+                        help="only this post-processor (repeatable; default: all)")
     args = parser.parse_args()
     cases = [
         ("kuka_arc_welding", "workpiece", "torch", [10, -80, 110, 20, 40, -30], "kuka_krl", ["inline", "plain"]),
         ("abb_pick_and_place", "pallet", "vacuum", [-50, 40, 10, 10, 40, -50], "abb_rapid", ["module"]),
+        ("fanuc_conveyor", "conveyor", "gripper", [0, 10, -10, 0, -60, 0], "fanuc_tp", ["ls"]),
+        ("ur_pick", "tray", "gripper", [10, -100, 80, -70, -90, 20], "ur_script", ["script"]),
     ]
     print(f"{'post-processor':<18} {'moves':>6} {'export':>8} {'(cpu)':>7} {'goal':>5} {'fidelity':>9} "
           f"{'import':>8} {'size':>8} {'baseline':>9} {'ratio':>7}")
     for cell_name, frame, tool, start, post_name, styles in cases:
+        if args.posts and post_name not in args.posts:
+            continue
         cell = load_cell(CELLS / cell_name)
         program = big_program(cell, frame, tool, start, args.moves)
         post = load_post(post_name)

@@ -14,7 +14,7 @@ from typing import Iterable
 
 _INVALID = re.compile(r"[^A-Za-z0-9_]")
 _VALID = re.compile(r"[A-Za-z0-9_]+")
-_ROOM: dict[tuple[str, ...], int] = {}  # prefixes -> the room the longest takes
+_PREFIXES: dict[tuple[str, ...], tuple[int, tuple[str, ...]]] = {}  # prefixes -> (the room the longest takes, upper case)
 
 
 @dataclass(frozen=True)
@@ -71,23 +71,18 @@ class NameTable:
         known = self._given.get(key)
         if known is not None:
             return known
-        room = _ROOM.get(prefixes)
-        if room is None:
-            room = _ROOM[prefixes] = max(len(p) for p in prefixes)
+        spec = _PREFIXES.get(prefixes)
+        if spec is None:
+            spec = _PREFIXES[prefixes] = (max(len(p) for p in prefixes), tuple(p.upper() for p in prefixes))
+        room, upper_prefixes = spec
         rules = self.rules
         if (len(original) <= rules.max_length - room and _VALID.fullmatch(original)
                 and not original[0].isdigit() and not (rules.first_letter and original[0] == "_")):
             # the usual case: the name stands as it is, if all its forms are free
             upper = original.upper()
-            taken, reserved = self._taken, rules.reserved
-            if len(prefixes) == 1:
-                form = prefixes[0].upper() + upper
-                free = form not in taken and form not in reserved
-                forms = (form,)
-            else:
-                forms = [p.upper() + upper for p in prefixes]
-                free = not any(f in taken or f in reserved for f in forms)
-            if free:
+            forms = [p + upper for p in upper_prefixes]
+            taken = self._taken
+            if taken.isdisjoint(forms) and rules.reserved.isdisjoint(forms):
                 taken.update(forms)
                 self._given[key] = original
                 return original

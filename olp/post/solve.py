@@ -196,17 +196,37 @@ class ResolversAt:
 
     def flanges(self, frames, poses: np.ndarray, tools, exts) -> np.ndarray:
         """Flange in the robot base, base^-1 frame P tool^-1, for N targets with the mechanisms at
-        their `exts` (N values or Nones)."""
+        their `exts` (N values or Nones). Done per (mechanism values, frame, tool): a program has
+        a few of them, and TargetResolver.flanges broadcasts a group's one frame and one tool
+        over its poses (stacking a frame and a tool matrix per pose cost more than the products)."""
+        poses = np.asarray(poses, dtype=float)
+        key = self.key
         if all(ext is None for ext in exts):  # no external axes: the cell as placed
-            return self.resolver(None).flanges(frames, poses, tools)
+            groups = _groups(zip(frames, tools))
+            keys = None
+        else:
+            keys = [key(ext) for ext in exts]
+            groups = _groups(zip(keys, frames, tools))
+        if len(groups) == 1:
+            ((*_, frame, tool), rows), = groups.items()
+            return self.resolver(None if keys is None else exts[0]).flanges([frame], poses, [tool])
         out = np.zeros((len(frames), 4, 4))
-        groups: dict[tuple, list[int]] = {}
-        for r, ext in enumerate(exts):
-            groups.setdefault(self.key(ext), []).append(r)
-        for rows in groups.values():
-            resolver = self.resolver(exts[rows[0]])
-            out[rows] = resolver.flanges([frames[r] for r in rows], poses[rows], [tools[r] for r in rows])
+        for (*_, frame, tool), rows in groups.items():
+            rows = np.array(rows)
+            out[rows] = self.resolver(None if keys is None else exts[rows[0]]).flanges([frame], poses[rows], [tool])
         return out
+
+
+def _groups(keys) -> dict:
+    """key -> the positions holding it, in order of first appearance."""
+    groups: dict = {}
+    for r, k in enumerate(keys):
+        rows = groups.get(k)
+        if rows is None:
+            groups[k] = [r]
+        else:
+            rows.append(r)
+    return groups
 
 
 def _arc_fraction(start, aux, end) -> float:

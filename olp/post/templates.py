@@ -12,7 +12,8 @@ list of fields it may use.
 from __future__ import annotations
 
 import string
-from typing import Mapping
+from operator import itemgetter
+from typing import Callable, Mapping
 
 
 class TemplateError(ValueError):
@@ -23,20 +24,33 @@ class _Template(string.Template):
     delimiter = "@"
 
 
-def _compile(name: str, text: str) -> str:
-    """The template as a str.format string (fast to fill, no regex per use)."""
-    out, end = [], 0
+def _compile(name: str, text: str) -> tuple[str, Callable[[Mapping], tuple]]:
+    """The template as a %-format string and the function giving its fields' values in order
+    from a mapping (one C-level format per use, no parsing and no regex)."""
+    out, fields, end = [], [], 0
     for m in _Template.pattern.finditer(text):
-        out.append(text[end:m.start()].replace("{", "{{").replace("}", "}}"))
+        out.append(text[end:m.start()].replace("%", "%%"))
         if m.group("escaped") is not None:
             out.append("@")
         elif m.group("invalid") is not None:
             raise TemplateError(f"template {name!r}: a lone '@' at position {m.start()} (write @@ for a literal @)")
         else:
-            out.append("{" + (m.group("named") or m.group("braced")) + "}")
+            out.append("%s")  # format(value, "") is str(value): what str.format wrote
+            fields.append(m.group("named") or m.group("braced"))
         end = m.end()
-    out.append(text[end:].replace("{", "{{").replace("}", "}}"))
-    return "".join(out)
+    out.append(text[end:].replace("%", "%%"))
+    if not fields:
+        values = _no_fields
+    elif len(fields) == 1:
+        field = fields[0]
+        values = lambda mapping: (mapping[field],)  # noqa: E731
+    else:
+        values = itemgetter(*fields)
+    return "".join(out), values
+
+
+def _no_fields(mapping) -> tuple:
+    return ()
 
 
 class Templates:
@@ -56,8 +70,9 @@ class Templates:
 
     def fill(self, template: str, fields: dict) -> str:
         """render() with the fields as one dict (no copy of them)."""
+        text, values = self._compiled[template]
         try:
-            return self._compiled[template].format_map(fields)
+            return text % values(fields)
         except KeyError as err:
             raise TemplateError(
                 f"template {template!r} uses @{{{err.args[0]}}}, which it is not given; "

@@ -307,40 +307,45 @@ class KrlWriter(KrlStructure):
         kind, text = self._decl(item)
         original = item.point
         if original is None:
-            self.counts["auto"] += 1
-            while f"P{self.counts['auto']}" in self.program.points:  # not a taught point's name
-                self.counts["auto"] += 1
-            original = f"P{self.counts['auto']}"
-        variants = self.variants.setdefault(original, [])
-        for v in variants:
-            if v.decl == text and (fdat is None or v.fdat is None or _same_fdat(v.fdat, fdat, item)):
-                if fdat is not None and v.fdat is None:
-                    v.fdat = fdat
-                    self._declare_fdat(v)
-                return v.name
-        if not variants:
+            n, points = self.counts["auto"] + 1, self.program.points
+            while f"P{n}" in points:  # not a taught point's name
+                n += 1
+            self.counts["auto"] = n
+            original = f"P{n}"
+        variants = self.variants.get(original)
+        if variants is None:
+            variants = self.variants[original] = []
             name = self._point_name(original)
         else:
+            for v in variants:
+                if v.decl == text and (fdat is None or v.fdat is None or _same_fdat(v.fdat, fdat, item)):
+                    if fdat is not None and v.fdat is None:
+                        v.fdat = fdat
+                        self._declare_fdat(v)
+                    return v.name
             name = self.names.name(f"{original}_{len(variants) + 1}", "point", self.prefixes)
             self._issue("info", "point_copy", f"{label(self.program, self.i)}: point {original!r} is declared "
                         f"again as {name!r}: this move reaches it with a different configuration, tool or base")
         v = _Variant(name, text, fdat)
         variants.append(v)
-        prefix = "X" if self.inline else ""
-        self.m.dat.append(f"DECL {kind} {prefix}{name}={text}")
+        dat = self.m.dat
+        dat.append(f"DECL {kind} {'X' if self.inline else ''}{name}={text}")
         if fdat is not None:
-            self._declare_fdat(v)
+            dat.append(f"DECL FDAT F{name}={data.fdat(*fdat)}")
         return name
 
     def _declare_fdat(self, v: _Variant) -> None:
         self.m.dat.append(f"DECL FDAT F{v.name}={data.fdat(*v.fdat)}")
 
     def _decl(self, item: TargetSolution) -> tuple[str, str]:
-        if not item.cartesian:
-            return "E6AXIS", data.e6axis(self.solution.robot.to_controller_deg(item.joints_sim),
-                                         self.solution.ext_display(item))
-        kuka = item.flags.kuka if item.flags is not None else None
-        return "E6POS", data.e6pos(item.text, kuka and kuka.s, kuka and kuka.t, self.solution.ext_display(item))
+        ext = () if item.ext is None else self.solution.ext_display(item)
+        if item.pose is None:
+            return "E6AXIS", data.e6axis(self.solution.robot.to_controller_deg(item.joints_sim), ext)
+        flags = item.flags
+        if flags is None:
+            return "E6POS", data.e6pos(item.text, None, None, ext)
+        kuka = flags.kuka
+        return "E6POS", data.e6pos(item.text, kuka and kuka.s, kuka and kuka.t, ext)
 
     def _target(self, item: TargetSolution, fdat: tuple[int, int] | None = None) -> str:
         """A point name for a plain statement; an inline target is written as a literal; a
