@@ -17,8 +17,12 @@ an earlier program of the same cell built it, its World; for the first program a
 imports; what olp keeps in its cache folder across processes, CoACD decompositions, the hull
 files of compound shapes and the tools' process-zone cuts, is read from there once an earlier
 process wrote it), "warm" the best of --repeat checks after it, as the GUI re-checking an edited program
-or a test suite calling assert_program_ok many times sees it. The goal is judged on the warm
-figure, the cold goal on the first one. The figures are CPU times of this process: on a shared
+or a test suite calling assert_program_ok many times sees it (what olp.sim keeps for the path
+checked last is read back: its frames and motion bounds, carry phases, singularity measures, each
+contact's deepest moment); and "new path", the best of --repeat checks in the same warm World of a
+path it has not seen (the program's samples moved by 1e-12 rad, a new amount each time), as the
+GUI re-checking an edited program sees it. The goal is judged on the warm figure, the cold goal on
+the first one. The figures are CPU times of this process: on a shared
 machine run the script twice and take the better run.
 
     .venv/bin/python bench/check.py [--repeat N]
@@ -93,11 +97,12 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     print(f"{'program':<36} {'duration':>9} {'samples':>8} | {'first':>8} {'x real':>7} | "
-          f"{'warm':>8} {'samples/s':>10} {'x real time':>11} | {'4 ms check':>10} {'x real time':>11} | "
-          f"{'ratio':>6}  contacts")
+          f"{'warm':>8} {'samples/s':>10} {'x real time':>11} | {'new path':>8} {'x real':>7} | "
+          f"{'4 ms check':>10} {'x real time':>11} | {'ratio':>6}  contacts")
     worst = worst_first = float("inf")
     worst_label = worst_first_label = ""
     worst_base = worst_first_base = 0.0
+    worst_new, worst_new_label = float("inf"), ""
     for cell_name, program_name in DEMOS:
         cell = load_cell(REPO / "cells" / cell_name)
         program = load_program(REPO / "cells" / cell_name / "programs" / f"{program_name}.xml", cell)
@@ -114,6 +119,9 @@ def main() -> None:
             path, _ = plan_path(program, cell)
         first, _ = best(lambda: check_path(cell, program, path), 1)  # cold: fills the caches
         seconds, report = best(lambda: check_path(cell, program, path), args.repeat)
+        moved = iter(range(1, args.repeat + 1))
+        fresh, _ = best(lambda: check_path(cell, program, dataclasses.replace(path, q=path.q + 1e-12 * next(moved))),
+                        args.repeat)
         baseline, reference = best(lambda: fixed_step_contacts(cell, program, path, 0.002), 1)
         found = {(f"{i.bodies[0]}/{i.links[0]}" if i.links[0] else i.bodies[0],
                   f"{i.bodies[1]}/{i.links[1]}" if i.links[1] else i.bodies[1])
@@ -125,11 +133,14 @@ def main() -> None:
         duration = path.duration
         if duration / seconds < worst:
             worst, worst_label, worst_base = duration / seconds, label, baseline / seconds
+        if duration / fresh < worst_new:
+            worst_new, worst_new_label = duration / fresh, label
         if duration / first < worst_first:
             worst_first, worst_first_label, worst_first_base = duration / first, label, baseline / first
         print(f"{label:<36} {duration:8.2f}s {len(path.t):8d} | {first * 1e3:6.1f}ms {duration / first:6.0f}x | "
               f"{seconds * 1e3:6.1f}ms "
-              f"{len(path.t) / seconds:10.0f} {duration / seconds:10.0f}x | {baseline * 1e3:8.0f}ms "
+              f"{len(path.t) / seconds:10.0f} {duration / seconds:10.0f}x | {fresh * 1e3:6.1f}ms {duration / fresh:6.0f}x | "
+              f"{baseline * 1e3:8.0f}ms "
               f"{duration / baseline:10.1f}x | {baseline / seconds:5.0f}x  {verdict}")
         print(f"{'':<36} sweep: {report.stats['states']} states, {report.stats['queries']} distance "
               f"queries; {len(found)} colliding pairs")
@@ -140,6 +151,8 @@ def main() -> None:
             verdict = "ok" if figure >= goal else "BELOW GOAL"
             print(f"slowest full check, {name}: {figure:.0f}x faster than real time (goal: {goal:.0f}x) "
                   f"{verdict}; {where}; {ratio:.1f}x faster than its 4 ms check in this run")
+        print(f"slowest full check of a new path in a warm World (best of {args.repeat}): {worst_new:.0f}x faster "
+              f"than real time (no goal; the GUI after an edit); {worst_new_label}")
 
 
 if __name__ == "__main__":
