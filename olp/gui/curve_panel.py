@@ -270,11 +270,16 @@ class CurvePanel(QtWidgets.QWidget):
         self.body_filter.setCurrentIndex(index)
 
     def body_edges(self, name: str):
+        """The body's edges, placed where the view shows its frame (a positioner where its axes are)."""
         from olp.teach.picking import PickableBody
 
         if name not in self._bodies:
             self._bodies[name] = PickableBody(self.doc.cell, name)
-        return self._bodies[name]
+        body = self._bodies[name]
+        shown = self.view.frame_positions().get(body.frame) if hasattr(self.view, "frame_positions") else None
+        if shown is not None:
+            body.place(shown)
+        return body
 
     def pickable_bodies(self) -> list[str]:
         doc = self.doc
@@ -528,7 +533,7 @@ class CurvePanel(QtWidgets.QWidget):
     def _taught(self, taught, version: int, index: int) -> None:
         self._task = None
         self.taught = (taught, version, index)
-        self._draw(taught.world)
+        self._draw(self.body_edges(self.body).to_world @ taught.poses)  # on the part as the view shows it
         if taught.ok:
             self.insert_pending()
             return

@@ -18,7 +18,7 @@ class PickableBody:
     rests on another body of the cell (a weld bead on its plate, a part on the table) get that
     body's face as one of the seam's two faces."""
 
-    def __init__(self, cell, name: str) -> None:
+    def __init__(self, cell, name: str, to_world=None) -> None:
         from olp.teach.bodies import bodies_in_frame, body_mesh
         from olp.teach.edges import MeshEdges
 
@@ -27,9 +27,19 @@ class PickableBody:
         # the other bodies in its frame: a seam lies where this body rests on one of them
         contacts = list(bodies_in_frame(cell, self.frame, exclude=(name,)).values())
         self.edges = MeshEdges(mesh, contacts=contacts)
-        self.to_world = cell.frame_pose(self.frame).matrix
-        self.world = self._placed(self.edges.segments())
-        self.triangles = self._placed(np.asarray(mesh.triangles))
+        self._segments, self._triangles = self.edges.segments(), np.asarray(mesh.triangles)
+        self.to_world = None
+        self.place(cell.frame_pose(self.frame).matrix if to_world is None else to_world)
+
+    def place(self, to_world) -> None:
+        """Put the body where its frame is shown (4x4 in world; on a positioner where its axes
+        are): `world` and `triangles` follow, the edges (in the frame) stay."""
+        to_world = np.array(to_world, dtype=float)
+        if self.to_world is not None and np.array_equal(to_world, self.to_world):
+            return
+        self.to_world = to_world
+        self.world = self._placed(self._segments)
+        self.triangles = self._placed(self._triangles)
 
     def _placed(self, points: np.ndarray) -> np.ndarray:
         return points @ self.to_world[:3, :3].T + self.to_world[:3, 3]

@@ -62,6 +62,11 @@ class TaughtPath:
         return self.reach.spin
 
     @property
+    def poses(self) -> np.ndarray:
+        """(P, 4, 4) the TCP poses in the frame, as taught (tool turn included)."""
+        return spun(self.plan.poses, self.spin)
+
+    @property
     def branch(self):
         return self.reach.branch
 

@@ -117,3 +117,47 @@ def test_unreachable_curves_are_listed_not_inserted(make_window, cell_copy, shot
     window.view.standard_view("iso")
     settle(qtbot, 200)
     shot(window, "curves_04_unreachable")
+
+
+def test_picking_and_teaching_on_the_turned_positioner(make_window, cell_copy, shot, qtbot):
+    """The pipe on cells/positioner_welding's positioner, played to the end of a small program
+    (E1 90 deg: tilted horizontal): its rim is picked where the view shows it, and the taught
+    tool frames are drawn on it there (taught where the program has the axes after line 3)."""
+    from olp.gui.curve_panel import CurvePanel
+    from tests.session.external_programs import TURN_PIPE
+
+    folder = cell_copy("positioner_welding")
+    (folder / "programs" / "turn_pipe.xml").write_text(TURN_PIPE)
+    window = make_window(folder, "turn_pipe")
+    view, playback = window.view, window.simulation.playback
+    panel = CurvePanel(window.holder, window.view, simulation=window.simulation)
+    dock = window.add_dock("curves", "Curve Teaching", panel)
+    dock.show()
+    dock.raise_()
+    playback.seek(playback.timeline.end)
+    settle(qtbot, 100)
+    shown = view.frame_positions()["pipe"]
+    assert abs(shown[2, 2]) < 1e-6  # the pipe's axis horizontal
+    on_rim = (shown @ [0.1, 0.0, 0.2, 1.0])[:3]  # a point of its upper rim, in world as shown
+    outside = shown[:3, 0] + shown[:3, 2]  # from beyond the rim, along the pipe's axis and out from it
+    outside /= np.linalg.norm(outside)
+    view.setCameraPosition(pos=QtGui.QVector3D(*on_rim), distance=0.9, elevation=float(np.degrees(np.arcsin(outside[2]))),
+                           azimuth=float(np.degrees(np.arctan2(outside[1], outside[0]))))
+    settle(qtbot, 200)
+    panel.pick_button.setChecked(True)
+    panel.pick_on("pipe_body")
+    click(qtbot, view, on_rim)
+    assert panel.body == "pipe_body" and panel.curve is not None
+    assert np.allclose(panel.body_edges("pipe_body").to_world, shown)
+    assert np.allclose(panel.curve.points[:, 2], 0.2, atol=1e-6)  # the rim, in the pipe's frame
+    window.holder.select(2)  # after the PTP to 'turned'
+    panel.create_button.click()
+    qtbot.waitUntil(lambda: not panel.busy, timeout=20000)
+    assert "Inserted at line 4" in panel.summary.text(), panel.summary.text()
+    assert "from the planned joints of line 3" in panel.summary.text()
+    triads = panel.triads_item.pos.reshape(-1, 2, 3)[:, 0]  # the tool frames' origins, in world
+    taught = [p for name, p in window.doc.program.points.items() if name.startswith("S1_")]
+    assert len(taught) >= 3 and all(p.frame == "pipe" for p in taught)
+    for point in taught:  # each drawn where the view has the pipe
+        assert np.min(np.linalg.norm(triads - (shown @ point.pose.matrix)[:3, 3], axis=1)) < 1e-5
+    shot(window, "curves_05_turned_positioner")
