@@ -36,7 +36,11 @@ the moves before left ("fixed"). The program is planned in runs:
     an instruction between the moves.
 
 The Trajectory carries the external axes' values per sample (`ext`, SI) and their names, and per
-move the values at its target (`target_ext`: a blended corner's own, which the posts write).
+move the values at its target (`target_ext`: a blended corner's own, which the posts write). As the
+ordinary planner, it records the joints at every target slot (`Trajectory.solutions`, with their
+configuration code): a CIRC's auxiliary point and a SPLINE's inner points where the coordinated path
+passes them (the path pose there with the external axes there, solved on the configuration of the
+joints interpolated there), a move's end where it stops (a blended corner: solved at the corner).
 """
 
 from __future__ import annotations
@@ -59,7 +63,7 @@ from olp.motion.profiles import JointProfilePtp, trapezoid
 from olp.motion.ptp import target_joints
 from olp.motion.resolve import TargetResolver
 from olp.motion.timing import sample_times
-from olp.motion.trajectory import Blend, Segment, Trajectory
+from olp.motion.trajectory import Blend, JointSolution, Segment, Trajectory
 from olp.program.instructions import Circ, Lin, Ptp, Spline, keyword, targets_of
 from olp.program.targets import CartesianTarget, JointTarget, PointRef
 
@@ -357,11 +361,11 @@ class _ExternalPlanner:
         tool = self.tools[ins.tool].matrix if ins.tool in self.tools else np.eye(4)
         target = self.point(targets_of(ins)[-1])
         try:
-            slots = {}
+            slots, inner = {}, []
             if isinstance(ins, Ptp):
                 t, q, e = self.ptp(ins, target, tool, q0, e0, e1)
             else:
-                t, q, e, slots = self.cartesian(i, ins, target, tool, q0, e0, e1)
+                t, q, e, slots, inner = self.cartesian(i, ins, target, tool, q0, e0, e1)
         except MotionError as err:
             raise err.located(instruction=i, label=instruction_label(ins, i), time=None,
                               source=getattr(ins, "source", None)) from None
@@ -369,9 +373,29 @@ class _ExternalPlanner:
         piece = Trajectory(t, q, qd, qdd, self.world_tcp(q, e, tool), np.full(len(t), 0),
                            [Segment(0, keyword(ins), 0.0, float(t[-1]), getattr(ins, "source", None))],
                            joint_names=tuple(self.robot.joint_names), robot=self.robot.name,
-                           target_joints={0: q[-1].copy()}, slot_ext={(0, k): v for k, v in slots.items()})
+                           target_joints={0: q[-1].copy()}, slot_ext={(0, k): v for k, v in slots.items()},
+                           solutions=self.solutions({0: [*inner, q[-1]]}))
         self.pieces.append(([i], piece, e))
         return q[-1].copy()
+
+    def solutions(self, slots: dict[int, list[np.ndarray]]) -> dict[tuple[int, int], JointSolution]:
+        """Trajectory.solutions of a piece: per move (its index in the piece) the joints at each of
+        its target slots, in slot order, with their configuration code."""
+        return {(k, slot): JointSolution.of(self.robot, q) for k, joints in slots.items()
+                for slot, q in enumerate(joints)}
+
+    def passing(self, path, ext_of, frame: str, tool, fractions, guesses) -> list[np.ndarray]:
+        """The joints where the coordinated path passes the fractions of `path` (a CIRC's auxiliary
+        point, a SPLINE's inner points), as the flat planner's MoveGenerator.joints_at: the path pose
+        there (outside [0, 1]: where the path's geometry continues) with the external axes there,
+        solved on the configuration of `guesses` (the joints interpolated there), nearest to them."""
+        robot, out = self.robot, []
+        for f, guess in zip(fractions, guesses):
+            at = np.array([float(f)])
+            flange = flange_of(self.in_base(frame, ext_of(at), path.matrices(at))[0], tool)
+            result = robot.ik(flange, near=guess, branch=robot.branch(guess) if robot.closed_form else None)
+            out.append(result.best if result else guess)
+        return out
 
     def blended(self, chain: list[int], q0: np.ndarray, e0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Path moves joined by zones, one of them moving the external axes, as one coordinated path
@@ -425,7 +449,7 @@ class _ExternalPlanner:
         e = path.ext(u)
         owner = path.owner(u)
         qd, qdd = _derivatives(t, q)
-        segments, target_joints, target_ext, t_start = [], {}, {}, 0.0
+        segments, target_joints, target_ext, t_start, slots = [], {}, {}, 0.0, {}
         for k, ins in enumerate(moves):
             mine = np.flatnonzero(owner == k)
             t_end = float(t[mine[-1]]) if len(mine) else t_start
@@ -442,10 +466,16 @@ class _ExternalPlanner:
                 flange = flange_of(self.in_base(frame, ek, end), tool)
                 result = self.robot.ik(flange, near=near)
                 target_joints[k] = (result.best if result else near).copy()
+            part, ext_of = parts[k]
+            fractions = _inner_fractions(ins, part, self.point)  # of the move's own path; seeded where
+            # the joined path runs there (an inner point inside a zone is not passed: from the blend's end)
+            inner = self.passing(part, ext_of, frame, tool, fractions, _interpolated(u, q, path.on_path(k, fractions)))
+            slots[k] = [*inner, target_joints[k]]
         blends = [Blend(k, float(np.interp(ua, u, t)), float(np.interp(ub, u, t))) for k, ua, ub in path.blend_spans()]
         piece = Trajectory(t, q, qd, qdd, self.world_tcp(q, e, tool), owner, segments,
                            joint_names=tuple(self.robot.joint_names), robot=self.robot.name,
-                           target_joints=target_joints, blends=blends, target_ext=target_ext, slot_ext=slot_ext)
+                           target_joints=target_joints, blends=blends, target_ext=target_ext, slot_ext=slot_ext,
+                           solutions=self.solutions(slots))
         self.pieces.append((list(chain), piece, e))
         return q[-1].copy(), ends[-1][1].copy()
 
@@ -539,7 +569,8 @@ class _ExternalPlanner:
         piece = Trajectory(t, q, qd, qdd, self.world_tcp(q, e, tool), owner, segments,
                            joint_names=tuple(self.robot.joint_names), robot=self.robot.name,
                            target_joints={k: qk for k, (qk, _) in enumerate(ends)}, blends=blends,
-                           target_ext={k: ek for k, (_, ek) in enumerate(ends)})
+                           target_ext={k: ek for k, (_, ek) in enumerate(ends)},
+                           solutions=self.solutions({k: [qk] for k, (qk, _) in enumerate(ends)}))
         self.pieces.append((list(chain), piece, e))
         return q[-1].copy(), ends[-1][1].copy()
 
@@ -586,7 +617,9 @@ class _ExternalPlanner:
         path = self.path(ins, start, end, frame, e1)
         ext_of, de = self.ext_along(i, ins, path, e0, e1)
         t, q, u = self.follow(path, ext_of, de, frame, tool, q0, ins.speed, ins.acceleration)
-        return t, q, ext_of(u), _inner_slots(ins, path, ext_of)
+        fractions = _inner_fractions(ins, path, self.point)
+        inner = self.passing(path, ext_of, frame, tool, fractions, _interpolated(u, q, fractions))
+        return t, q, ext_of(u), _inner_slots(ins, path, ext_of), inner
 
     def follow(self, path, ext_of, de, frame: str, tool, q0, speed: float, acceleration: float | None):
         """(t, q, u): the path in `frame` with the external axes at ext_of(u), IK per sample, the
@@ -856,6 +889,26 @@ class _JointChain:
                 for j, (kind, k, _, _) in enumerate(self.stretches) if kind == "blend"]
 
 
+def _inner_fractions(ins, path, point) -> list[float]:
+    """The path fractions of a move's targets before its last: a CIRC's auxiliary point (by its
+    angle on the arc), a SPLINE's inner points."""
+    if isinstance(ins, Circ):
+        return [path.fraction_of(point(ins.via).pose.matrix[:3, 3])]
+    if isinstance(ins, Spline):
+        return [float(f) for f in path.node_fractions[1:-1]]
+    return []
+
+
+def _interpolated(u: np.ndarray, q: np.ndarray, fractions) -> list[np.ndarray]:
+    """The joints (N, n) of samples at path fractions u (rising), interpolated at each fraction
+    (clipped to the samples' range)."""
+    out = []
+    for f in fractions:
+        f = min(max(float(f), float(u[0])), float(u[-1]))
+        out.append(np.array([np.interp(f, u, q[:, j]) for j in range(q.shape[1])]))
+    return out
+
+
 def _inner_slots(ins, path, ext_of) -> dict[int, np.ndarray]:
     """A SPLINE's inner points (slot k: 0 .. n-2): the external axes where the path passes them."""
     if not isinstance(ins, Spline):
@@ -973,6 +1026,14 @@ class _BlendedPath:
         """(move before the corner, u where the blend starts, u where it ends)."""
         return [(k, float(self.bounds[j]), float(self.bounds[j + 1]))
                 for j, (kind, k, _, _) in enumerate(self.stretches) if kind == "blend"]
+
+    def on_path(self, k: int, fractions) -> list[float]:
+        """u of the joined path where move k's own path is at `fractions` of it (clipped to the
+        stretch it runs between its blends)."""
+        j = next(j for j, (kind, m, _, _) in enumerate(self.stretches) if kind == "move" and m == k)
+        _, _, a, b = self.stretches[j]
+        lo, hi = self.bounds[j], self.bounds[j + 1]
+        return [float(lo + (min(max(f, a), b) - a) / (b - a) * (hi - lo)) if b > a else float(lo) for f in fractions]
 
 
 def _enters(path, zone: float) -> float:

@@ -10,8 +10,9 @@ point in slot 1, a SPLINE one slot per point), the joint solution the planner to
 configuration code (`JointSolution`; `Trajectory.solution(instruction, slot)` reads one): at the
 last slot where the robot stops, or would stop if the move did not blend into the next; at a CIRC's
 auxiliary point or a SPLINE's inner points the joints the arm has where the path passes the point.
-Checks, posts and teaching read these instead of solving the targets again. `target_joints` is the
-last slot's joints per move (the external-axes planner records only these).
+Checks, posts and teaching read these instead of solving the targets again (the external-axes
+planner records them at every slot too, olp.motion.external). `target_joints` is the last slot's
+joints per move.
 """
 
 from __future__ import annotations

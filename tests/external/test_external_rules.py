@@ -15,6 +15,7 @@ from olp.cell import load_cell
 from olp.errors import OlpError
 from olp.geometry import Pose
 from olp.motion.external_rules import resolve_external, rule_tangent
+from olp.motion.options import MotionOptions
 from olp.motion.planner import plan
 from olp.program import JointTarget, Program, load_program, save_program
 from olp.program.external_rules import ExternalRule, is_rule_line, rule_lines
@@ -392,3 +393,56 @@ def test_a_spline_that_moves_the_positioner_writes_each_points_own_values(weldin
         dat = next(text for name, text in result.files.items() if name.endswith(".dat"))
         e2 = {m.group(1): float(m.group(2)) for m in re.finditer(r"DECL E6POS X?(p\d)=\{[^}]*,E2 ([-\d.]+),", dat)}
         assert e2 == {"p0": 180.0, "p1": 150.0, "p2": 120.0, "p3": 90.0}
+
+
+# -- the joints at every target slot ------------------------------------------------------------------
+
+
+def _pipe_tcp(cell, q, ext, tool: str = "torch") -> np.ndarray:
+    """The TCP of arm joints q in frame pipe, the positioner at ext (4x4)."""
+    tree = cell.kinematics()
+    robot = load_robot(cell.robot("r1").model)
+    world = tree.robot_base("r1") @ robot.fk_matrix(q) @ cell.tool(tool).tcp.matrix
+    return np.linalg.inv(tree.frame_matrix("pipe", tree.axes_of("r1", ext))) @ world
+
+
+def _passes(cell, traj, in_pipe, i: int, slot: int, point: np.ndarray) -> None:
+    """Slot `slot` of move i has the joints where the trajectory passes `point` (a position in pipe;
+    in_pipe: the TCP in pipe at every sample): near the joints of the sample closest to it, and with
+    the configuration code of those joints."""
+    robot = load_robot(cell.robot("r1").model)
+    solution = traj.solution(i, slot)
+    sel = np.flatnonzero(traj.instruction == i)
+    k = sel[np.argmin(np.linalg.norm(in_pipe[sel][:, :3, 3] - point, axis=1))]
+    assert np.abs(solution.joints - traj.q[k]).max() < math.radians(1.0)
+    assert solution.code == robot.branch(solution.joints).code == robot.branch(traj.q[k]).code
+    assert np.linalg.norm(_pipe_tcp(cell, solution.joints, traj.ext[k])[:3, 3] - point) < 0.003
+
+
+def test_coordinated_moves_record_the_joints_at_every_target_slot(welding):
+    """A SPLINE and CIRCs that turn the positioner record Trajectory.solutions at every slot, as the
+    flat planner does: at a SPLINE's inner points the joints that put the TCP on the point with the
+    axes where the path passes it (Trajectory.slot_ext), at a CIRC's auxiliary point the joints
+    where the arc passes it, at the last slot the move's end (a blended corner: its own solution)."""
+    program = _on_pipe("spline", ("p0", -90, 0.0), ("p1", -60, 0.0), ("p2", -30, 0.0), ("p3", 0, 0.0))
+    program.ptp("p0", velocity=50, zone=None, tool="torch").spline(["p1", "p2", "p3"], speed=150, zone=None,
+                                                                  tool="torch", orientation="slerp")
+    traj = plan(program, welding, options=MotionOptions(dt=0.02))  # coarser samples: a faster test
+    assert sorted(k for i, k in traj.solutions if i == 1) == [0, 1, 2]
+    in_pipe = _in_pipe(welding, traj)
+    for slot, name in enumerate(("p1", "p2")):
+        tcp = _pipe_tcp(welding, traj.solution(1, slot).joints, traj.slot_ext[(1, slot)])
+        assert np.allclose(tcp, program.points[name].pose.matrix, atol=1e-6)
+        _passes(welding, traj, in_pipe, 1, slot, program.points[name].pose.position)
+    assert np.allclose(traj.solution(1).joints, traj.q[-1]) and np.array_equal(traj.target_joints[1], traj.q[-1])
+
+    for zone, corner in ((None, "c"), (10, "c")):  # each CIRC coordinated alone, then both blended
+        program = _two_arcs(zone)
+        traj = plan(program, welding, options=MotionOptions(dt=0.02))
+        assert sorted(traj.solutions) == [(0, 0), (1, 0), (1, 1), (2, 0), (2, 1)]
+        in_pipe = _in_pipe(welding, traj)
+        _passes(welding, traj, in_pipe, 1, 0, program.points["b"].pose.position)
+        _passes(welding, traj, in_pipe, 2, 0, program.points["d"].pose.position)
+        assert np.array_equal(traj.solution(1, 1).joints, traj.target_joints[1])
+        end = _pipe_tcp(welding, traj.solution(1, 1).joints, traj.target_ext[1])
+        assert np.allclose(end[:3, 3], program.points[corner].pose.position, atol=1e-6)
