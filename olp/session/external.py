@@ -11,8 +11,8 @@ of the robot's external axes E1.. (SI: m, rad), as data the 3D view hands to Ope
 The poses come from the cell's kinematic tree (`olp.cell.kinematics.CellTree`), the link poses
 of each mechanism from the same `RobotPoser` that draws the arm. A cell without mechanisms gives
 an empty set of axes and its fixed poses. Teaching at given axis values: `taught_at` gives what
-olp.controller.teach reads (frames and base where the axes have them), `with_external` puts
-the values on what it taught.
+olp.controller.teach reads and the values it teaches at (it expresses the pose through
+Cell.express with them), `with_external` puts the values on what it taught.
 """
 
 from __future__ import annotations
@@ -118,27 +118,11 @@ def mechanisms_of(doc) -> CellMechanisms | None:
 # -- teaching at external axis values ------------------------------------------------------------
 
 
-class _CellAt:
-    """A cell whose frames stand where external axes have them (what teaching reads)."""
-
-    def __init__(self, cell, axes: AxesPose) -> None:
-        self._cell, self._axes = cell, axes
-
-    def __getattr__(self, name):
-        return getattr(self._cell, name)
-
-    def frame_pose(self, name: str, axes=None):
-        from olp.geometry import Pose
-
-        matrix = self._axes.frame(name)
-        return self._cell.frame_pose(name, axes) if matrix is None or axes is not None else Pose.from_matrix(matrix)
-
-
 @dataclass(frozen=True)
 class TaughtAt:
-    """A document as olp.controller.teach reads it (`cell`, `program`, `placement`, `robot`), with
-    the frames and the robot's base where the external axes `ext` put them; `ext` None: a robot
-    without external axes (the document's own cell and placement)."""
+    """A document as olp.controller.teach reads it (`cell`, `program`, `placement`, `robot`) and
+    the external axes `ext` (SI) to teach at, which the session hands on to it (the frames and the
+    robot's base where they put them: Cell.express); `ext` None: a robot without external axes."""
 
     cell: object
     program: object
@@ -153,14 +137,7 @@ def taught_at(doc, ext=None) -> TaughtAt:
     mech = mechanisms_of(doc)
     if mech is None or not mech.axes:
         return TaughtAt(doc.cell, doc.program, doc.placement, doc.robot)
-    from dataclasses import replace
-
-    from olp.geometry import Pose
-
-    ext = mech.clamp(ext)
-    axes = mech.at(ext)
-    placement = replace(doc.placement, base=Pose.from_matrix(axes.robot_base))
-    return TaughtAt(_CellAt(doc.cell, axes), doc.program, placement, doc.robot, mech, ext)
+    return TaughtAt(doc.cell, doc.program, doc.placement, doc.robot, mech, mech.clamp(ext))
 
 
 def with_external(ws: TaughtAt, edit, slot: int = -1, auxiliary: bool = False):
