@@ -84,6 +84,12 @@ class OpwGeometry:
         """The constants for the compiled kernel (olp.robot.native): made once, when it is first used."""
         return native.kernel.kernel(self.scalars)
 
+    def __getstate__(self) -> dict:
+        """Pickled and copied without the compiled kernel's constants (made again where they are used)."""
+        state = dict(self.__dict__)
+        state.pop("native", None)
+        return state
+
     @classmethod
     def from_chain(cls, chain: Chain) -> "OpwGeometry":
         if chain.dof != 6 or any(j.type not in ("revolute", "continuous") for j in chain.joints):

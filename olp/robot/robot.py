@@ -311,6 +311,12 @@ class Robot:
         return native.kernel.kernel(None if self.opw is None else self.opw.scalars, self._turn_axes,
                                     *self._flip_rule, _OPW_ARM_BITS, _BRANCHES)
 
+    def __getstate__(self) -> dict:
+        """Pickled and copied without the compiled kernel's data (made again where it is used)."""
+        state = dict(self.__dict__)
+        state.pop("_native_kernel", None)
+        return state
+
     def _ik_native(self, target, near, within_limits, sort: bool = True):
         """`_ik_opw` or `_ik_ur` by the compiled kernel, and sorted as `_nearest_first` sorts: (n * dof
         float64 as a bytearray, the labels); unsorted: what `_ik_opw` / `_ik_ur` return. None where

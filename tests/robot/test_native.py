@@ -224,3 +224,16 @@ def test_olp_pure_python_switches_the_kernel_off():
     env = {**os.environ, "OLP_PURE_PYTHON": "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "True"
+
+
+def test_robots_pickle_and_copy_after_a_compiled_ik():
+    import copy
+    import pickle
+
+    for name in ("abb_irb120", "ur5e"):
+        r = copy.copy(robot(name))
+        m = r.fk_matrix(np.radians([20, -70, 100, 30, 40, 50]))
+        first = r.ik(m)
+        r.ik_batch(m[None])
+        for again in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r), copy.copy(r)):
+            same_answer(again.ik(m), first, name)
