@@ -53,12 +53,17 @@ class JointPath:
 
     def digest(self) -> bytes:
         """A digest of the samples (times and joints): equal digests, equal samples (what checks
-        derive from the samples alone is kept under it between checks of the same path)."""
-        found = hashlib.blake2b(digest_size=20)
-        for array in (self.t, self.q):
-            found.update(repr(array.shape).encode())
-            found.update(np.ascontiguousarray(array).tobytes())
-        return found.digest()
+        derive from the samples alone is kept under it between checks of the same path). Worked
+        out once: a JointPath is a value, its arrays are not changed in place."""
+        found = self.__dict__.get("_digest")
+        if found is None:
+            hashed = hashlib.blake2b(digest_size=20)
+            for array in (self.t, self.q):
+                hashed.update(repr(array.shape).encode())
+                hashed.update(np.ascontiguousarray(array).tobytes())
+            found = hashed.digest()
+            object.__setattr__(self, "_digest", found)
+        return found
 
     @property
     def duration(self) -> float:

@@ -105,6 +105,8 @@ class World:
         self._body_pieces: dict[int, list[Piece]] = {}  # uid -> pieces of a tool, part or fixture
         self._zone_pairs: dict = {}  # (id of a pair, radius) -> (the pair, without_process_zone's)
         self.memo: dict = {}  # what checks derive from this World's geometry alone (olp.sim.sweep)
+        self._uids: dict[str, int] = {}  # body -> its PyBullet id (the first member's), for `uid`
+        self._uids_of = -1  # how many members `_uids` was made from
         try:
             self.placement = cell.robot(robot)
             self.robot = load_robot(self.placement.model)
@@ -351,7 +353,13 @@ class World:
     def uid(self, body: str) -> int:
         if body in self.robot_bodies:
             return self.robot_bodies[body]
-        return next(m.uid for m in self.members if m.body == body)
+        if len(self.members) != self._uids_of:  # (looked up for every state a check sets: kept)
+            self._uids = {}
+            for m in self.members:
+                self._uids.setdefault(m.body, m.uid)
+            self._uids_of = len(self.members)
+        found = self._uids.get(body)
+        return found if found is not None else next(m.uid for m in self.members if m.body == body)
 
     def zone_free(self, pair: Pair, radius: float, partners=frozenset()) -> list[Pair]:
         """The pairs to measure for `pair`: a tool against one of its process partners (body
