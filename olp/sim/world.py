@@ -99,7 +99,8 @@ class World:
         self._never_near: frozenset = frozenset()  # {link, link} of the active robot, never near
         self._tcp_offsets: dict = {}
         self._pieces: dict[str, list[Piece]] = {}
-        self._boxes: dict = {}  # (uid, index, segment) -> axis-aligned box (lo, hi)
+        self._boxes: dict = {}  # (uid, index, 0) of fixed members, ("pieces", uid, 0) -> axis-aligned box (lo, hi)
+        self._moving_boxes: dict = {}  # (uid, index, segment > 0) -> the same where the arm is now
         self._spheres: dict = {}  # uid of a tool's or part's body -> ball (centre in its frame, radius)
         self._zone_free: dict = {}  # (tool, radius) -> bodies of the tool without its process zone
         self._body_pieces: dict[int, list[Piece]] = {}  # uid -> pieces of a tool, part or fixture
@@ -275,7 +276,8 @@ class World:
         state = p.getLinkState(self.robot_uid, self.flange_index, computeForwardKinematics=1,
                                physicsClientId=c)
         self._flange = (state[4], state[5])
-        self._boxes = {k: v for k, v in self._boxes.items() if k[-1] == 0}  # moving ones change
+        if self._moving_boxes:  # moving ones change
+            self._moving_boxes = {}
 
     def set_joints_for(self, q, member: Member) -> None:
         """`set_joints` for measuring `member` alone (a moving member: a robot link, a tool or a
@@ -413,7 +415,8 @@ class World:
         one around the bounding sphere for a tool or gripped part, around every piece for fixed
         bodies."""
         key = (m.uid, m.index, m.segment)
-        box = self._boxes.get(key)
+        kept = self._moving_boxes if m.segment > 0 else self._boxes
+        box = kept.get(key)
         if box is None:
             p, c = self.p, self.client
             if m.kind == "robot":
@@ -427,7 +430,7 @@ class World:
                          for i in range(-1, p.getNumJoints(m.uid, physicsClientId=c))]
                 box = (tuple(np.min([b[0] for b in boxes], axis=0).tolist()),
                        tuple(np.max([b[1] for b in boxes], axis=0).tolist()))  # compound: all pieces
-            self._boxes[key] = box
+            kept[key] = box
         return box
 
     def flange_sphere(self, m: Member) -> tuple[np.ndarray, float]:
@@ -460,6 +463,7 @@ class World:
     def _forget_boxes(self, body: str) -> None:
         uid = self.uid(body)
         self._boxes = {k: v for k, v in self._boxes.items() if k[1 if k[0] == "pieces" else 0] != uid}
+        self._moving_boxes = {k: v for k, v in self._moving_boxes.items() if k[0] != uid}
 
     def _piece_boxes(self, m: Member):
         """Boxes (lo (k, 3), hi (k, 3)) of the pieces of a fixed body; None for a single piece."""
