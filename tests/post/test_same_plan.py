@@ -78,7 +78,7 @@ def _same_targets(robot, cell, program, trajectory, solution, where: str) -> Non
             written = solution.at(index, slot).joints_sim
             label = f"{where} instruction {index + 1} target {slot + 1}"
             if (index, slot) not in trajectory.solutions:
-                # a move of the external axes: the external-axes planner records its last target only
+                # (every planner records every slot now; this stays for a last target in target_joints only)
                 assert placement.external_mechanisms, f"{label}: no solution recorded"
                 if slot == len(refs) - 1:
                     taken = trajectory.target_joints[index]
@@ -89,8 +89,10 @@ def _same_targets(robot, cell, program, trajectory, solution, where: str) -> Non
             assert planned.code == robot.branch(planned.joints).code, label
             assert robot.branch(written).code == planned.code, \
                 f"{label}: export writes {robot.branch(written)}, the check took {planned.branch}"
+            ext = solution.at(index, slot).ext  # where the export has the axes at this point (a coordinated
+            # move's auxiliary or inner point: where the path passes it), else at the move's end
             resolver = fixed if not placement.external_mechanisms else resolver_at(  # where the axes stand
-                cell, placement, robot, _ext_at(trajectory, index), program.points)
+                cell, placement, robot, _ext_at(trajectory, index) if ext is None else ext, program.points)
             tool = resolver.tool(ins.tool)
             target = resolver.resolve(ref, tool).tcp
             tcp = robot.fk_matrix(planned.joints) @ tool
