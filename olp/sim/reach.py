@@ -11,6 +11,7 @@ ABB cf and the axis values), or says that only the joint limits or the workspace
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -29,7 +30,7 @@ def reach_issues(program, cell, placement, robot, where, solutions=None) -> list
     planned joints put the flange on it, within the joint limits and in the configuration it asks
     for, is reached as programmed; only the targets the plan has no such joints for are solved."""
     slots, targets = [], {}
-    resolver = TargetResolver.for_cell(cell, placement.base, robot)
+    resolver = _resolver(cell, placement.base, robot)
     external = None
     if getattr(placement, "external_mechanisms", ()):  # a track or positioner: where the axes are then
         from olp.motion.external import move_external_values, resolver_at
@@ -71,6 +72,12 @@ def reach_issues(program, cell, placement, robot, where, solutions=None) -> list
             details["target"] = ref.name if isinstance(ref, PointRef) else k
             issues.append(Issue("error", "reach", message, **where(index), details=details))
     return issues
+
+
+@lru_cache(maxsize=8)
+def _resolver(cell, base, robot) -> TargetResolver:
+    """The cell's TargetResolver for a robot, kept (cells, poses and robots are values)."""
+    return TargetResolver.for_cell(cell, base, robot)
 
 
 def _planned(robot, targets: dict, slots: list, solutions: dict) -> set:
