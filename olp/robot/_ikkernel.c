@@ -21,6 +21,8 @@
 #include <string.h>
 
 #define NCONST 36 /* OpwGeometry.scalars */
+#define UR_CONST 86 /* ik_ur.native_constants */
+#define CHAIN (6 * 16 + 16 + 18 + 3)
 #define DOF 6
 #define CAPSULE "olp.robot._ikkernel.Kernel"
 
@@ -65,6 +67,9 @@ typedef struct {
     double flip_sign, flip_offset;
     int arm_bits[8];
     PyObject *labels[8]; /* the Branch of each code */
+    int has_ur, has_chain;
+    double ur[UR_CONST];   /* UrGeometry.scalar, flattened as ik_ur.native_constants */
+    double chain[CHAIN];   /* the chain for the branch labels: 6 fixed 4x4, end 4x4, 6 axes, forward at q = 0 */
 } Kernel;
 
 static void kernel_free(Kernel *k)
@@ -201,11 +206,13 @@ done:
 /* kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None) */
 static PyObject *make_kernel(PyObject *self, PyObject *args, PyObject *kwargs)
 {
-    static char *names[] = {"constants", "axes", "flip_sign", "flip_offset", "arm_bits", "labels", NULL};
-    PyObject *constants, *axes = Py_None, *arm_bits = Py_None, *labels = Py_None;
+    static char *names[] = {"constants", "axes", "flip_sign", "flip_offset", "arm_bits", "labels", "ur", "chain",
+                            NULL};
+    PyObject *constants, *axes = Py_None, *arm_bits = Py_None, *labels = Py_None, *ur = Py_None,
+             *chain = Py_None;
     double flip_sign = 1.0, flip_offset = 0.0;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O|OddOO", names, &constants, &axes, &flip_sign,
-                                     &flip_offset, &arm_bits, &labels))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O|OddOOOO", names, &constants, &axes, &flip_sign,
+                                     &flip_offset, &arm_bits, &labels, &ur, &chain))
         return NULL;
     Kernel *k = calloc(1, sizeof(Kernel));
     if (k == NULL)
@@ -256,6 +263,16 @@ static PyObject *make_kernel(PyObject *self, PyObject *args, PyObject *kwargs)
             Py_INCREF(k->labels[i]);
         }
         Py_DECREF(fast);
+    }
+    if (ur != Py_None) {
+        if (read_doubles(ur, k->ur, UR_CONST, "ur") < 0)
+            goto fail;
+        k->has_ur = 1;
+    }
+    if (chain != Py_None) {
+        if (read_doubles(chain, k->chain, CHAIN, "chain") < 0)
+            goto fail;
+        k->has_chain = 1;
     }
     PyObject *capsule = PyCapsule_New(k, CAPSULE, capsule_free);
     if (capsule == NULL)
@@ -553,20 +570,9 @@ static PyObject *joints_tuple(const double *q)
     return t;
 }
 
-/* opw_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_opw._solve_one, or None */
-static PyObject *opw_solve(PyObject *self, PyObject *args)
+/* [(branch index, q)] */
+static PyObject *solutions_list(int n, const int *index, double (*q)[DOF])
 {
-    PyObject *capsule, *matrix;
-    double hint, m[12], q[8][DOF];
-    int index[8];
-    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
-        return NULL;
-    Kernel *k = get_kernel(capsule);
-    if (k == NULL)
-        return NULL;
-    if (!read_matrix(matrix, m))
-        Py_RETURN_NONE;
-    int n = opw_solve_one(k->c, m, hint, 0, index, q);
     PyObject *out = PyList_New(n);
     if (out == NULL)
         return NULL;
@@ -580,6 +586,22 @@ static PyObject *opw_solve(PyObject *self, PyObject *args)
         PyList_SET_ITEM(out, i, pair);
     }
     return out;
+}
+
+/* opw_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_opw._solve_one, or None */
+static PyObject *opw_solve(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *matrix;
+    double hint, m[12], q[8][DOF];
+    int index[8];
+    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    if (!read_matrix(matrix, m))
+        Py_RETURN_NONE;
+    return solutions_list(opw_solve_one(k->c, m, hint, 0, index, q), index, q);
 }
 
 /* opw_solve_batch(kernel, matrices, hints, out, ok): matrices (N, 4, 4), hints (N,) wrapped,
@@ -645,6 +667,267 @@ done:
     PyBuffer_Release(&out);
     PyBuffer_Release(&ok);
     return result;
+}
+
+/* -- the UR closed form (ik_ur.solve) -------------------------------------------------------------- */
+
+static double dot3(const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+
+static void add3(const double *u, const double *v, double *out)
+{
+    out[0] = u[0] + v[0], out[1] = u[1] + v[1], out[2] = u[2] + v[2];
+}
+
+static void sub3(const double *u, const double *v, double *out)
+{
+    out[0] = u[0] - v[0], out[1] = u[1] - v[1], out[2] = u[2] - v[2];
+}
+
+static void cross3(const double *u, const double *v, double *out)
+{
+    const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+    out[0] = x, out[1] = y, out[2] = z;
+}
+
+/* m v (m: 9 numbers by rows) */
+static void mv3(const double *m, const double *v, double *out)
+{
+    const double x = m[0] * v[0] + m[1] * v[1] + m[2] * v[2], y = m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
+                 z = m[6] * v[0] + m[7] * v[1] + m[8] * v[2];
+    out[0] = x, out[1] = y, out[2] = z;
+}
+
+/* m^T v */
+static void mtv3(const double *m, const double *v, double *out)
+{
+    const double x = m[0] * v[0] + m[3] * v[1] + m[6] * v[2], y = m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
+                 z = m[2] * v[0] + m[5] * v[1] + m[8] * v[2];
+    out[0] = x, out[1] = y, out[2] = z;
+}
+
+/* ik_ur._turn: Rodrigues with the angle's cosine and sine given */
+static void turn3(const double *k, double c, double s, const double *v, double *out)
+{
+    double cr[3];
+    const double kv = dot3(k, v) * (1.0 - c);
+    cross3(k, v, cr);
+    const double x = v[0] * c + cr[0] * s + k[0] * kv, y = v[1] * c + cr[1] * s + k[1] * kv,
+                 z = v[2] * c + cr[2] * s + k[2] * kv;
+    out[0] = x, out[1] = y, out[2] = z;
+}
+
+/* ik_ur._angle */
+static double angle3(const double *k, const double *u, const double *v)
+{
+    double cr[3];
+    cross3(u, v, cr);
+    return atan2(dot3(k, cr), dot3(u, v) - dot3(u, k) * dot3(v, k));
+}
+
+static double py_clip1(double x)
+{
+    const double m = x < 1.0 ? x : 1.0; /* min(1.0, x) */
+    return m > -1.0 ? m : -1.0;         /* max(-1.0, ...) */
+}
+
+/* ik_ur.solve for one pose (m: the 4x4's first three rows), the same operations in the same order */
+static int ur_solve_one(const double *c, const double *m, double q6_hint, int *index_out, double (*q_out)[DOF])
+{
+    const double *o = c, *a = c + 18, *y = c + 36, *x1 = c + 39, *w_f = c + 42, *a6_f = c + 45;
+    const double phase5 = c[48], *m0 = c + 49, *m0_inv = c + 58, *m0_inv_t = c + 67, *o45 = c + 70;
+    const double l2 = c[73], l3 = c[74], gamma0 = c[75], *upper = c + 76, *fore = c + 79, *signs = c + 82;
+    const double offset = c[85];
+    const double rot[9] = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]}, pos[3] = {m[3], m[7], m[11]};
+    double r[3];
+    mv3(rot, w_f, r);
+    add3(r, pos, r);
+    sub3(r, o, r);
+    const double ca = dot3(r, y), sa = dot3(r, x1);
+    const double rho = hypot(ca, sa);
+    if (rho == 0.0 || fabs(offset / rho) > 1.0 + 1e-12)
+        return 0;
+    const double spread1 = acos(py_clip1(offset / rho));
+    double axis6[3];
+    mv3(rot, a6_f, axis6);
+    int n = 0;
+    for (int k1 = 0; k1 < 2; k1++) {
+        const double q1 = k1 == 0 ? atan2(sa, ca) + spread1 : atan2(sa, ca) - spread1;
+        const double c1 = cos(q1), s1 = sin(q1);
+        double y1[3], cr[3], v[3], tmp[3];
+        turn3(a, c1, s1, y, y1);
+        cross3(axis6, y1, cr);
+        const double spread5 = atan2(sqrt(dot3(cr, cr)), dot3(axis6, y1));
+        mtv3(rot, y1, tmp);
+        mv3(m0, tmp, v);
+        for (int k5 = 0; k5 < 2; k5++) {
+            const double q5 = k5 == 0 ? phase5 + spread5 : phase5 - spread5;
+            const double c5 = cos(q5), s5 = sin(q5);
+            double u[3], t[3], p[3], reach[3];
+            turn3(a + 12, c5, -s5, y, u);
+            const double q6 = fabs(sin(spread5)) < 1e-9 ? wrap(q6_hint) : angle3(a + 15, v, u);
+            const double c6 = cos(q6), s6 = sin(q6);
+            turn3(a + 12, c5, -s5, x1, tmp);
+            turn3(a + 15, c6, -s6, tmp, t);
+            mtv3(m0, t, tmp);
+            mv3(rot, tmp, tmp);
+            turn3(a, c1, -s1, tmp, t);
+            const double phi = angle3(y, x1, t);
+            turn3(a + 12, c5, -s5, o45, tmp);
+            add3(o + 12, tmp, p);
+            sub3(p, o + 15, tmp);
+            turn3(a + 15, c6, -s6, tmp, p);
+            add3(o + 15, p, p);
+            mv3(m0_inv, p, tmp);
+            add3(tmp, m0_inv_t, tmp);
+            mv3(rot, tmp, p);
+            add3(p, pos, p);
+            sub3(p, o, tmp);
+            turn3(a, c1, -s1, tmp, reach);
+            add3(reach, o, reach);
+            sub3(reach, o + 3, reach);
+            const double along = dot3(reach, y);
+            for (int i = 0; i < 3; i++)
+                reach[i] = reach[i] - along * y[i];
+            const double cos3 = (dot3(reach, reach) - pow(l2, 2.0) - pow(l3, 2.0)) / (2.0 * l2 * l3);
+            if (fabs(cos3) > 1.0 + 1e-12)
+                continue;
+            const double spread3 = acos(py_clip1(cos3));
+            for (int k3 = 0; k3 < 2; k3++) {
+                const double theta3 = k3 == 0 ? spread3 - gamma0 : -spread3 - gamma0;
+                double elbow[3];
+                turn3(y, cos(theta3), sin(theta3), fore, tmp);
+                add3(upper, tmp, elbow);
+                const double theta2 = angle3(y, elbow, reach);
+                const double q[DOF] = {q1, signs[0] * theta2, signs[1] * theta3,
+                                       signs[2] * (phi - theta2 - theta3), q5, q6};
+                index_out[n] = (k1 * 2 + k5) * 2 + k3;
+                for (int j = 0; j < DOF; j++)
+                    q_out[n][j] = wrap(q[j]);
+                n++;
+            }
+        }
+    }
+    return n;
+}
+
+/* 4x4 products by rows: out = a b (out may not be a or b) */
+static void mm4(const double *a, const double *b, double *out)
+{
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 4; j++)
+            out[4 * i + j] = a[4 * i] * b[j] + a[4 * i + 1] * b[4 + j] + a[4 * i + 2] * b[8 + j] + a[4 * i + 3] * b[12 + j];
+    }
+}
+
+/* kinematics.axis_rotation: I + s K + (1 - c) K K for the unit axis k */
+static void axis_rotation3(const double *k, double angle, double *r)
+{
+    const double s = sin(angle), c = cos(angle), x = k[0], y = k[1], z = k[2];
+    const double kk[9] = {-(y * y + z * z), x * y, x * z, x * y, -(x * x + z * z), y * z, x * z, y * z, -(x * x + y * y)};
+    const double kx[9] = {0.0, -z, y, z, 0.0, -x, -y, x, 0.0};
+    for (int i = 0; i < 9; i++)
+        r[i] = (i % 4 == 0 ? 1.0 : 0.0) + s * kx[i] + (1.0 - c) * kk[i];
+}
+
+/* Robot.branch's shoulder and elbow bits (4 back, 2 down) of a UR joint vector, from an FK in plain
+ * C; -1 where a deciding product is within 1e-9 of 0 (a shoulder or elbow singularity), where these
+ * numbers and numpy's could disagree on its sign: the caller asks Robot.branch. */
+static int ur_arm_code(const double *chain, const double *q)
+{
+    const double *axes = chain + 6 * 16 + 16, *forward0 = axes + 18;
+    double t[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, frames[6][16], next[16];
+    for (int j = 0; j < 6; j++) {
+        mm4(t, chain + 16 * j, frames[j]);
+        double rot[9], motion[16] = {0};
+        axis_rotation3(axes + 3 * j, q[j], rot);
+        for (int i = 0; i < 3; i++) {
+            motion[4 * i] = rot[3 * i], motion[4 * i + 1] = rot[3 * i + 1], motion[4 * i + 2] = rot[3 * i + 2];
+        }
+        motion[15] = 1.0;
+        mm4(frames[j], motion, next);
+        memcpy(t, next, sizeof t);
+    }
+    const double f0rot[9] = {frames[0][0], frames[0][1], frames[0][2], frames[0][4], frames[0][5],
+                             frames[0][6], frames[0][8], frames[0][9], frames[0][10]};
+    double axis1[3], forward[3], rot[9];
+    mv3(f0rot, axes, axis1);
+    const double norm = sqrt(dot3(axis1, axis1));
+    const double unit[3] = {axis1[0] / norm, axis1[1] / norm, axis1[2] / norm};
+    axis_rotation3(unit, q[0], rot);
+    mv3(rot, forward0, forward);
+    const double origin[3] = {frames[0][3], frames[0][7], frames[0][11]};
+    const double centre[3] = {frames[4][3], frames[4][7], frames[4][11]};
+    const double shoulder[3] = {frames[1][3], frames[1][7], frames[1][11]};
+    const double elbow[3] = {frames[2][3], frames[2][7], frames[2][11]};
+    double d[3], e[3], side[3], cr[3];
+    sub3(centre, origin, d);
+    const double back = dot3(forward, d);
+    if (fabs(back) < 1e-9)
+        return -1;
+    const double sign = back < 0.0 ? -1.0 : 1.0;
+    const double facing[3] = {forward[0] * sign, forward[1] * sign, forward[2] * sign};
+    cross3(unit, facing, side);
+    sub3(centre, shoulder, d);
+    sub3(elbow, shoulder, e);
+    cross3(d, e, cr);
+    const double up = dot3(cr, side);
+    if (fabs(up) < 1e-9)
+        return -1;
+    return 4 * (back < 0.0) + 2 * !(up < 0.0);
+}
+
+/* ur_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_ur.solve, or None */
+static PyObject *ur_solve(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *matrix;
+    double hint, m[12], q[8][DOF];
+    int index[8];
+    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    if (!k->has_ur) {
+        PyErr_SetString(PyExc_ValueError, "the kernel has no UR constants");
+        return NULL;
+    }
+    if (!read_matrix(matrix, m))
+        Py_RETURN_NONE;
+    return solutions_list(ur_solve_one(k->ur, m, hint, index, q), index, q);
+}
+
+/* ur_base(kernel, matrix, hint) -> [(q, shoulder and elbow bits or -1)] for each solution of ik_ur.solve
+ * (-1: Robot.branch decides), or None */
+static PyObject *ur_base(PyObject *self, PyObject *args)
+{
+    PyObject *capsule, *matrix;
+    double hint, m[12], q[8][DOF];
+    int index[8];
+    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
+        return NULL;
+    Kernel *k = get_kernel(capsule);
+    if (k == NULL)
+        return NULL;
+    if (!k->has_ur || !k->has_chain) {
+        PyErr_SetString(PyExc_ValueError, "the kernel has no UR constants or no chain");
+        return NULL;
+    }
+    if (!read_matrix(matrix, m))
+        Py_RETURN_NONE;
+    int n = ur_solve_one(k->ur, m, hint, index, q);
+    PyObject *out = PyList_New(n);
+    if (out == NULL)
+        return NULL;
+    for (int i = 0; i < n; i++) {
+        PyObject *t = joints_tuple(q[i]);
+        PyObject *pair = t == NULL ? NULL : Py_BuildValue("(Ni)", t, ur_arm_code(k->chain, q[i]));
+        if (pair == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        PyList_SET_ITEM(out, i, pair);
+    }
+    return out;
 }
 
 /* -- dedupe, turns, sort -------------------------------------------------------------------------- */
@@ -1039,6 +1322,9 @@ static PyMethodDef methods[] = {
      "opw_solve_batch(kernel, matrices, hints, out, ok): ik_opw.solve_batch into out and ok."},
     {"opw_ik", opw_ik, METH_VARARGS,
      "opw_ik(kernel, matrix, near, within_limits, sort): Robot.ik's OPW path for one pose, or None."},
+    {"ur_solve", ur_solve, METH_VARARGS, "ur_solve(kernel, matrix, hint): ik_ur.solve, or None."},
+    {"ur_base", ur_base, METH_VARARGS,
+     "ur_base(kernel, matrix, hint): ik_ur.solve's joints with their shoulder and elbow bits (-1: unsure), or None."},
     {"turns", turns, METH_VARARGS,
      "turns(kernel, rows, codes, near, sort): turns_of_each and the nearest-first order, or None."},
     {NULL, NULL, 0, NULL},

@@ -26,6 +26,7 @@ from functools import cached_property
 
 import numpy as np
 
+from olp.robot import native
 from olp.robot.kinematics import Chain, closest_points, wrap_angle
 
 TOL = 1e-9  # geometric tolerance for recognising the structure
@@ -102,6 +103,26 @@ class UrGeometry:
             "gamma0": float(_angle_about(y, self.upper_arm[None], self.forearm[None])[0]),
             "upper": vec(self.upper_arm), "fore": vec(self.forearm), "signs": [float(s) for s in self.signs],
         }
+
+    @cached_property
+    def native_constants(self) -> list[float]:
+        """`scalar` as the compiled kernel reads it (olp/robot/_ikkernel.c, ur_solve_one): 86 numbers."""
+        c = self.scalar
+        flat = [x for p in c["o"] for x in p] + [x for d in c["a"] for x in d] + c["y"] + c["x1"] + c["w_f"]
+        flat += c["a6_f"] + [c["phase5"]] + [x for r in c["m0"] for x in r] + [x for r in c["m0_inv"] for x in r]
+        flat += c["m0_inv_t"] + c["o45"] + [c["l2"], c["l3"], c["gamma0"]] + c["upper"] + c["fore"] + c["signs"]
+        return flat + [float(self.offset)]
+
+    @cached_property
+    def native(self):
+        """The constants for the compiled kernel (olp.robot.native): made once, when it is first used."""
+        return native.kernel.kernel(None, ur=self.native_constants)
+
+    def __getstate__(self) -> dict:
+        """Pickled and copied without the compiled kernel's constants (made again where they are used)."""
+        state = dict(self.__dict__)
+        state.pop("native", None)
+        return state
 
     @classmethod
     def from_chain(cls, chain: Chain) -> "UrGeometry":
@@ -220,7 +241,13 @@ def solve(geo: UrGeometry, matrix, q6_hint: float = 0.0) -> list[tuple[int, tupl
     """All reachable branches for one flange pose (4x4): [(branch index, q wrapped to (-pi, pi])].
 
     The same sub-problems as `solve_batch` in plain floats: for one pose numpy's per-call cost
-    would be most of the time."""
+    would be most of the time. The compiled kernel where it is built (olp.robot.native): the same
+    operations in C."""
+    kernel = native.kernel
+    if kernel is not None:
+        found = kernel.ur_solve(geo.native, matrix, float(q6_hint))
+        if found is not None:
+            return found
     c = geo.scalar
     rot = [[float(matrix[i][j]) for j in range(3)] for i in range(3)]
     pos = [float(matrix[i][3]) for i in range(3)]

@@ -308,8 +308,13 @@ class Robot:
     @cached_property
     def _native_kernel(self):
         """The closed form's constants, the turn tables and the labels for the compiled kernel."""
+        ur = chain = None
+        if self.ur is not None:  # the UR closed form, and the chain for its branch labels
+            ur = self.ur.native_constants
+            chain = [float(x) for m in (*self.chain.fixed, self.chain.end) for x in np.asarray(m, float).ravel()]
+            chain += [float(x) for j in self.chain.joints for x in j.axis] + self._forward_at_zero.tolist()
         return native.kernel.kernel(None if self.opw is None else self.opw.scalars, self._turn_axes,
-                                    *self._flip_rule, _OPW_ARM_BITS, _BRANCHES)
+                                    *self._flip_rule, _OPW_ARM_BITS, _BRANCHES, ur=ur, chain=chain)
 
     def __getstate__(self) -> dict:
         """Pickled and copied without the compiled kernel's data (made again where it is used)."""
@@ -326,12 +331,7 @@ class Robot:
             return kernel.opw_ik(self._native_kernel, target, near, within_limits, sort)
         if not within_limits or len(near) != 6:
             return None
-        return self._ur_turns(self._ur_base(target, near), near, sort)
-
-    def _ur_turns(self, base, near, sort: bool):
-        """The compiled turns of the UR base solutions (the wrist label of each turned row from its A5)."""
-        return native.kernel.turns(self._native_kernel, [q for q, _ in base], [b.code & 6 for _, b in base],
-                                   near, sort)
+        return kernel.turns(self._native_kernel, *self._ur_arms(target, near), near, sort)
 
     def _ik_opw(self, target, near, within_limits) -> tuple[list[tuple[float, ...]], list[Branch]]:
         """Every solution (each base solution's turns within the limits, in turn order) and its label."""
@@ -360,14 +360,14 @@ class Robot:
     def _ik_ur(self, target, near, within_limits) -> tuple[list[tuple[float, ...]], list[Branch]]:
         # shoulder and elbow labels are turn-invariant: one FK per base solution; the wrist label
         # follows A5's sign, which a whole turn of A5 can change
+        if within_limits and native.kernel is not None:
+            found = self._ik_native(target, near, within_limits, sort=False)
+            if found is not None:
+                return found
         flip_sign, flip_offset = self._flip_rule
         base = self._ur_base(target, near)
         if not within_limits:
             return [q for q, _ in base], [b for _, b in base]
-        if native.kernel is not None and len(near) == 6:
-            found = self._ur_turns(base, near, False)
-            if found is not None:
-                return found
         rows, arms = ik_opw.turns_of_each([q for q, _ in base], [b.code & 6 for _, b in base], self._turn_axes)
         degrees = math.degrees
         return rows, [Branch.of_code(arm + wrist_flipped(degrees(flip_sign * q[4] + flip_offset)))
@@ -376,6 +376,17 @@ class Robot:
     def _ur_base(self, target, near) -> list:
         """The UR closed form's distinct solutions with their branches (one FK each)."""
         return _unique([(q, self.branch(q)) for _, q in ik_ur.solve(self.ur, target, q6_hint=near[5])])
+
+    def _ur_arms(self, target, near) -> tuple[list, list]:
+        """`_ur_base`'s solutions and the shoulder and elbow bits of their branches (turn-invariant).
+        Compiled: the kernel's FK gives the bits, `branch` where the kernel is unsure of a sign (within
+        1e-9 of a shoulder or elbow singularity), so the bits are those of `branch`."""
+        found = native.kernel.ur_base(self._native_kernel, target, float(near[5]))
+        if found is None:
+            base = self._ur_base(target, near)
+            return [q for q, _ in base], [b.code & 6 for _, b in base]
+        base = _unique([(q, code if code >= 0 else self.branch(q).code & 6) for q, code in found])
+        return [q for q, _ in base], [code for _, code in base]
 
     def ik_closed_form(self, flange, near=None) -> list[np.ndarray]:
         """The closed form's base solutions (wrapped to (-pi, pi], no limits, no labels, no sorting),

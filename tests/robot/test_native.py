@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from olp.robot import ik_opw, native
+from olp.robot import ik_opw, ik_ur, native
 from olp.robot.configuration import Branch
 from olp.robot.library import load_robot
 
@@ -202,21 +202,50 @@ def test_the_batch_atan2_is_within_two_ulps_of_libm():
 
 
 @needs_kernel
-def test_ur_ik_compiled_is_the_python_answer():
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_ur_ik_compiled_is_the_python_answer(data):
+    """UR-type: ik_ur.solve, the branch labels (the kernel's FK, Robot.branch where it is unsure) and
+    the turns of +-360 deg axes, sorted; on random joints and on the wrist and elbow singularities."""
     r = robot("ur5e")
-    rng = np.random.default_rng(5)
-    qs = rng.uniform(r.lower, r.upper, (6, 6))
-    qs[0, 4] = 0.0  # the wrist singularity
-    for q in qs:
-        m = r.fk_matrix(q)
-        for near in (None, q):
-            compiled = r.ik(m, near=near)
-            with python_only():
-                python = r.ik(m, near=near)
-            same_answer(compiled, python, q.tolist())
-        compiled = r.ik(m, branch=Branch("front", "up", "noflip"))
+    q = np.array([data.draw(st.floats(float(lo), float(hi))) for lo, hi in zip(r.lower, r.upper)])
+    kind = data.draw(st.sampled_from(["random", "wrist", "elbow", "shoulder"]))
+    if kind == "wrist":
+        q[4] = data.draw(st.sampled_from([0.0, math.pi, 1e-10, -1e-8]))
+    elif kind == "elbow":
+        q[2] = data.draw(st.sampled_from([0.0, math.pi, 1e-10]))
+    m = r.fk_matrix(q)
+    if kind == "shoulder":  # the wrist centre over the base: q1 is free
+        m[:2, 3] -= (m[:3, :3] @ r.ur.wrist_in_flange + m[:3, 3])[:2] * data.draw(st.sampled_from([1.0, 0.999999]))
+    near = data.draw(st.sampled_from([None, q]))
+    compiled = r.ik(m, near=near)
+    with python_only():
+        python = r.ik(m, near=near)
+    same_answer(compiled, python, (kind, q.tolist()))
+    at = r.home if near is None else near
+    rows = r._ik_ur(m, at, True)
+    with python_only():
+        same_rows(rows, r._ik_ur(m, at, True), (kind, q.tolist()))
+    found = ik_ur.solve(r.ur, m, q6_hint=float(at[5]))
+    with python_only():
+        expected = ik_ur.solve(r.ur, m, q6_hint=float(at[5]))
+    assert [i for i, _ in found] == [i for i, _ in expected]
+    for (_, a), (_, b) in zip(found, expected):
+        assert max(abs(x - y) for x, y in zip(a, b)) <= TOL
+    branch = data.draw(st.sampled_from([None, Branch("front", "up", "noflip"), Branch("back", "down", "flip")]))
+    if branch is not None:
+        compiled = r.ik(m, branch=branch)
         with python_only():
-            same_answer(compiled, r.ik(m, branch=Branch("front", "up", "noflip")), q.tolist())
+            same_answer(compiled, r.ik(m, branch=branch), (kind, q.tolist()))
+
+
+@needs_kernel
+def test_the_ur_labels_are_those_of_robot_branch():
+    r = robot("ur5e")
+    rng = np.random.default_rng(11)
+    for q in rng.uniform(r.lower, r.upper, (100, 6)):
+        for solution, code in COMPILED.ur_base(r._native_kernel, r.fk_matrix(q), 0.0):
+            assert code == -1 or code == r.branch(np.array(solution)).code & 6
 
 
 def test_olp_pure_python_switches_the_kernel_off():
