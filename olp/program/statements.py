@@ -411,12 +411,13 @@ def is_structured(program) -> bool:
     """True when a program uses anything beyond format 1 (then it is saved as format 2)."""
     if program.routines or program.variables or program.globals or program.scenarios:
         return True
-    return any(is_control(s) or any(isinstance(t, Offset) for t in _targets(s)) for s in program.instructions)
-
-
-def _targets(statement):
     from olp.program.instructions import targets_of
 
-    if isinstance(statement, MOVES):
-        return targets_of(statement)
-    return ()
+    for s in program.instructions:  # a plain loop: an export asks this of 10,000-move programs
+        if isinstance(s, CONTROL):
+            return True
+        if isinstance(s, MOVES):
+            for t in targets_of(s):
+                if isinstance(t, Offset):
+                    return True
+    return False
