@@ -334,24 +334,37 @@ static inline double fast_atan2(double y, double x)
     return copysign(a, y);
 }
 
+/* The C-contiguous buffers of n objects, the last `writable` of them writable; on failure none is
+ * held and -1 returned (the error set). */
+static int get_buffers(PyObject **objs, Py_buffer *views, int n, int writable)
+{
+    for (int i = 0; i < n; i++) {
+        int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (i >= n - writable ? PyBUF_WRITABLE : 0);
+        if (PyObject_GetBuffer(objs[i], &views[i], flags) < 0) {
+            while (i-- > 0)
+                PyBuffer_Release(&views[i]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static void release_buffers(Py_buffer *views, int n)
+{
+    for (int i = 0; i < n; i++)
+        PyBuffer_Release(&views[i]);
+}
+
 /* the batch's atan2 over arrays, for the tests: atan2_batch(y, x, out) */
 static PyObject *atan2_batch(PyObject *self, PyObject *args)
 {
-    PyObject *y_obj, *x_obj, *out_obj;
-    if (!PyArg_ParseTuple(args, "OOO", &y_obj, &x_obj, &out_obj))
+    PyObject *objs[3];
+    if (!PyArg_ParseTuple(args, "OOO", &objs[0], &objs[1], &objs[2]))
         return NULL;
-    Py_buffer y, x, out;
-    if (PyObject_GetBuffer(y_obj, &y, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+    Py_buffer views[3];
+    if (get_buffers(objs, views, 3, 1) < 0)
         return NULL;
-    if (PyObject_GetBuffer(x_obj, &x, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
-        PyBuffer_Release(&y);
-        return NULL;
-    }
-    if (PyObject_GetBuffer(out_obj, &out, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) < 0) {
-        PyBuffer_Release(&y);
-        PyBuffer_Release(&x);
-        return NULL;
-    }
+    Py_buffer y = views[0], x = views[1], out = views[2];
     PyObject *result = NULL;
     if (strcmp(y.format, "d") || strcmp(x.format, "d") || strcmp(out.format, "d") || y.len != x.len ||
         y.len != out.len) {
@@ -365,9 +378,7 @@ static PyObject *atan2_batch(PyObject *self, PyObject *args)
         result = Py_None;
         Py_INCREF(result);
     }
-    PyBuffer_Release(&y);
-    PyBuffer_Release(&x);
-    PyBuffer_Release(&out);
+    release_buffers(views, 3);
     return result;
 }
 
@@ -570,68 +581,42 @@ static PyObject *joints_tuple(const double *q)
     return t;
 }
 
-/* [(branch index, q)] */
-static PyObject *solutions_list(int n, const int *index, double (*q)[DOF])
+static int ur_arm_code(const double *chain, const double *q);
+
+/* [(branch index, q)]; with a chain (ur_base) [(q, shoulder and elbow bits or -1)] */
+static PyObject *solutions_list(int n, const int *index, double (*q)[DOF], const double *chain)
 {
     PyObject *out = PyList_New(n);
     if (out == NULL)
         return NULL;
     for (int i = 0; i < n; i++) {
         PyObject *t = joints_tuple(q[i]);
-        PyObject *pair = t == NULL ? NULL : Py_BuildValue("(iN)", index[i], t);
-        if (pair == NULL) {
+        PyObject *item = t == NULL ? NULL
+                         : chain == NULL ? Py_BuildValue("(iN)", index[i], t)
+                                         : Py_BuildValue("(Ni)", t, ur_arm_code(chain, q[i]));
+        if (item == NULL) {
             Py_DECREF(out);
             return NULL;
         }
-        PyList_SET_ITEM(out, i, pair);
+        PyList_SET_ITEM(out, i, item);
     }
     return out;
-}
-
-/* opw_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_opw._solve_one, or None */
-static PyObject *opw_solve(PyObject *self, PyObject *args)
-{
-    PyObject *capsule, *matrix;
-    double hint, m[12], q[8][DOF];
-    int index[8];
-    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
-        return NULL;
-    Kernel *k = get_kernel(capsule);
-    if (k == NULL)
-        return NULL;
-    if (!read_matrix(matrix, m))
-        Py_RETURN_NONE;
-    return solutions_list(opw_solve_one(k->c, m, hint, 0, index, q), index, q);
 }
 
 /* opw_solve_batch(kernel, matrices, hints, out, ok): matrices (N, 4, 4), hints (N,) wrapped,
  * out (N, 8, 6) float64 and ok (N, 8) bool written; unreachable branches NaN and False. */
 static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
 {
-    PyObject *capsule, *mats_obj, *hints_obj, *out_obj, *ok_obj;
-    if (!PyArg_ParseTuple(args, "OOOOO", &capsule, &mats_obj, &hints_obj, &out_obj, &ok_obj))
+    PyObject *capsule, *objs[4];
+    if (!PyArg_ParseTuple(args, "OOOOO", &capsule, &objs[0], &objs[1], &objs[2], &objs[3]))
         return NULL;
     Kernel *k = get_kernel(capsule);
     if (k == NULL)
         return NULL;
-    Py_buffer mats, hints, out, ok;
-    if (PyObject_GetBuffer(mats_obj, &mats, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+    Py_buffer views[4];
+    if (get_buffers(objs, views, 4, 2) < 0)
         return NULL;
-    if (PyObject_GetBuffer(hints_obj, &hints, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
-        PyBuffer_Release(&mats);
-        return NULL;
-    }
-    if (PyObject_GetBuffer(out_obj, &out, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | PyBUF_WRITABLE) < 0) {
-        PyBuffer_Release(&mats);
-        PyBuffer_Release(&hints);
-        return NULL;
-    }
-    if (PyObject_GetBuffer(ok_obj, &ok, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) < 0) {
-        PyBuffer_Release(&mats);
-        PyBuffer_Release(&hints);
-        PyBuffer_Release(&out);
-        return NULL;
-    }
+    Py_buffer mats = views[0], hints = views[1], out = views[2], ok = views[3];
     Py_ssize_t n = mats.len / (Py_ssize_t)(16 * sizeof(double));
     PyObject *result = NULL;
     if (strcmp(mats.format, "d") || strcmp(hints.format, "d") || strcmp(out.format, "d") ||
@@ -662,10 +647,7 @@ static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
     result = Py_None;
     Py_INCREF(result);
 done:
-    PyBuffer_Release(&mats);
-    PyBuffer_Release(&hints);
-    PyBuffer_Release(&out);
-    PyBuffer_Release(&ok);
+    release_buffers(views, 4);
     return result;
 }
 
@@ -876,29 +858,10 @@ static int ur_arm_code(const double *chain, const double *q)
     return 4 * (back < 0.0) + 2 * !(up < 0.0);
 }
 
-/* ur_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_ur.solve, or None */
-static PyObject *ur_solve(PyObject *self, PyObject *args)
-{
-    PyObject *capsule, *matrix;
-    double hint, m[12], q[8][DOF];
-    int index[8];
-    if (!PyArg_ParseTuple(args, "OOd", &capsule, &matrix, &hint))
-        return NULL;
-    Kernel *k = get_kernel(capsule);
-    if (k == NULL)
-        return NULL;
-    if (!k->has_ur) {
-        PyErr_SetString(PyExc_ValueError, "the kernel has no UR constants");
-        return NULL;
-    }
-    if (!read_matrix(matrix, m))
-        Py_RETURN_NONE;
-    return solutions_list(ur_solve_one(k->ur, m, hint, index, q), index, q);
-}
+enum { OPW_SOLVE, UR_SOLVE, UR_BASE };
 
-/* ur_base(kernel, matrix, hint) -> [(q, shoulder and elbow bits or -1)] for each solution of ik_ur.solve
- * (-1: Robot.branch decides), or None */
-static PyObject *ur_base(PyObject *self, PyObject *args)
+/* the closed form of one pose: (kernel, matrix, hint); None where the matrix is not one */
+static PyObject *solve_call(PyObject *args, int what)
 {
     PyObject *capsule, *matrix;
     double hint, m[12], q[8][DOF];
@@ -908,27 +871,26 @@ static PyObject *ur_base(PyObject *self, PyObject *args)
     Kernel *k = get_kernel(capsule);
     if (k == NULL)
         return NULL;
-    if (!k->has_ur || !k->has_chain) {
+    if (what != OPW_SOLVE && (!k->has_ur || (what == UR_BASE && !k->has_chain))) {
         PyErr_SetString(PyExc_ValueError, "the kernel has no UR constants or no chain");
         return NULL;
     }
     if (!read_matrix(matrix, m))
         Py_RETURN_NONE;
-    int n = ur_solve_one(k->ur, m, hint, index, q);
-    PyObject *out = PyList_New(n);
-    if (out == NULL)
-        return NULL;
-    for (int i = 0; i < n; i++) {
-        PyObject *t = joints_tuple(q[i]);
-        PyObject *pair = t == NULL ? NULL : Py_BuildValue("(Ni)", t, ur_arm_code(k->chain, q[i]));
-        if (pair == NULL) {
-            Py_DECREF(out);
-            return NULL;
-        }
-        PyList_SET_ITEM(out, i, pair);
-    }
-    return out;
+    if (what == OPW_SOLVE)
+        return solutions_list(opw_solve_one(k->c, m, hint, 0, index, q), index, q, NULL);
+    return solutions_list(ur_solve_one(k->ur, m, hint, index, q), index, q, what == UR_BASE ? k->chain : NULL);
 }
+
+/* opw_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_opw._solve_one */
+static PyObject *opw_solve(PyObject *self, PyObject *args) { return solve_call(args, OPW_SOLVE); }
+
+/* ur_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_ur.solve */
+static PyObject *ur_solve(PyObject *self, PyObject *args) { return solve_call(args, UR_SOLVE); }
+
+/* ur_base(kernel, matrix, hint) -> [(q, shoulder and elbow bits or -1)] for each solution of
+ * ik_ur.solve (-1: Robot.branch decides) */
+static PyObject *ur_base(PyObject *self, PyObject *args) { return solve_call(args, UR_BASE); }
 
 /* -- dedupe, turns, sort -------------------------------------------------------------------------- */
 
