@@ -48,3 +48,30 @@ def test_other_options_are_searched_again(plate):
     with World(plate) as fresh:
         alone = sweep(fresh, path, [Phase(0.0, 1.0)], coarse)
     assert _episodes(kept) == _episodes(alone) and kept.queries == alone.queries
+
+
+def test_checking_the_same_path_again_reports_the_same_issues(plate):
+    """What check_path keeps for the path checked last (carry phases, singularity measures, the
+    sweep's frames and bounds, deepest moments) gives the same report; a new path is checked anew."""
+    import dataclasses
+
+    from olp.program.program import Program
+    from olp.program.targets import JointTarget
+    from olp.sim.checks import check_path
+
+    program = Program("swing", robot="r1")
+    program.ptp(JointTarget(tuple(SWING[1])))
+    path = two_sample_path(*SWING)
+
+    def issues(report):
+        return [(i.kind, i.instruction, i.bodies, i.links, i.message) for i in report.issues]
+
+    first = check_path(plate, program, path)
+    again = check_path(plate, program, path)
+    assert first.of_kind("collision") and issues(again) == issues(first)
+    assert again.stats["queries"] < first.stats["queries"]
+    moved = check_path(plate, program, dataclasses.replace(path, q=path.q + 1e-12))
+    assert [i[:4] for i in issues(moved)] == [i[:4] for i in issues(first)]
+    depth = {i.links: i.details["depth_m"] for i in first.of_kind("collision")}
+    assert all(abs(i.details["depth_m"] - depth[i.links]) < 1e-6 for i in moved.of_kind("collision"))
+    assert moved.stats["queries"] > again.stats["queries"]  # searched again
