@@ -96,11 +96,15 @@ class ArmSolver:
         out = np.zeros((len(matrices), self.robot.dof))
         found = np.zeros(len(matrices), bool)
         codes = np.full(len(matrices), ANY)
+        flagged = constraints.sign is not None or constraints.quadrant is not None or constraints.turn is not None
         for i, (matrix, seed) in enumerate(zip(matrices, seeds)):
             result = self.robot.ik(matrix, near=seed)
-            for q, branch in zip(result.solutions, result.branches):
-                if self._allowed(q, branch_code(branch), constraints.row(i)):
-                    out[i], found[i], codes[i] = q, True, branch_code(branch)
+            want, row = int(constraints.branch[i]), constraints.row(i) if flagged else None
+            for q, branch in zip(result.joints, result.branches):  # nearest first
+                code = branch_code(branch)
+                # without flag constraints `allows` is the branch test alone
+                if self._allowed(q, code, row) if flagged else want == ANY or code == want:
+                    out[i], found[i], codes[i] = q, True, code
                     break
         return out, found, codes
 

@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 from typing import Iterable
 
 _INVALID = re.compile(r"[^A-Za-z0-9_]")
-_VALID = re.compile(r"[A-Za-z0-9_]+")
 _PREFIXES: dict[tuple[str, ...], tuple[int, tuple[str, ...]]] = {}  # prefixes -> (the room the longest takes, upper case)
 
 
@@ -76,11 +75,16 @@ class NameTable:
             spec = _PREFIXES[prefixes] = (max(len(p) for p in prefixes), tuple(p.upper() for p in prefixes))
         room, upper_prefixes = spec
         rules = self.rules
-        if (len(original) <= rules.max_length - room and _VALID.fullmatch(original)
-                and not original[0].isdigit() and not (rules.first_letter and original[0] == "_")):
-            # the usual case: the name stands as it is, if all its forms are free
+        if (len(original) <= rules.max_length - room and original.isascii() and original.isidentifier()
+                and not (rules.first_letter and original[0] == "_")):
+            # the usual case, [A-Za-z_][A-Za-z0-9_]*: the name stands as it is, if all its forms are free
             upper = original.upper()
-            forms = [p + upper for p in upper_prefixes]
+            if len(upper_prefixes) == 1:
+                forms = (upper_prefixes[0] + upper,)
+            elif len(upper_prefixes) == 2:  # KRL's X and F
+                forms = (upper_prefixes[0] + upper, upper_prefixes[1] + upper)
+            else:
+                forms = tuple(p + upper for p in upper_prefixes)
             taken = self._taken
             if taken.isdisjoint(forms) and rules.reserved.isdisjoint(forms):
                 taken.update(forms)

@@ -362,7 +362,8 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
     if planned:  # the joints at the first planned move's end
         first = min(i for i, _ in planned)
         start = planned[(first, max(k for i, k in planned if i == first))][0]
-    _solve_chained(items, cart, solved, found, codes, ~seeded & ~known, start, solve_rows)
+    _solve_chained(items, cart, solved, found, codes, ~seeded & ~known, start, solve_rows,
+                   walk=not solver.closed_form)
     for r, t in enumerate(cart):
         if t.joints_sim is not None:
             t.code = None
@@ -373,14 +374,17 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
             issues.append(_issue(program, t, "error", "reach", f"no joint solution ({why})"))
 
 
-def _solve_chained(items, cart, solved, found, codes, chained, start, solve_rows, passes: int = 30) -> None:
+def _solve_chained(items, cart, solved, found, codes, chained, start, solve_rows, passes: int = 30,
+                   walk: bool = False) -> None:
     """Targets solved nearest the previous target's solution, as a planner walks the program.
 
     Sequential by definition, but batched: solve every chained target from its predecessor's
     current solution and repeat until nothing changes. The fixed point satisfies the same
     recurrence as the sequential walk, so it is the same answer; after `passes` rounds the rest is
     walked one by one from the first target that still changed. A round solves again only the
-    targets whose predecessor changed (the others would give what they have).
+    targets whose predecessor changed (the others would give what they have). With `walk` (a
+    solver that takes the points one by one anyway, where every round costs a whole walk) the
+    program is walked from its first target at once.
     """
     row = {id(t): r for r, t in enumerate(cart)}
     order = [row.get(id(t)) for t in items]  # None: a joint target (known joints)
@@ -409,6 +413,9 @@ def _solve_chained(items, cart, solved, found, codes, chained, start, solve_rows
         last = np.maximum.accumulate(np.where(has, steps, -1))  # -1: none yet, i.e. start
         return left[np.where(before >= 0, last[np.maximum(before, 0)], -1)]
 
+    if walk:
+        _walk(order, joints, solved, found, codes, chained, start, solve_rows, rows[0])
+        return
     seeds = np.tile(start, (len(rows), 1))
     solved[rows], found[rows], codes[rows] = solve_rows(rows, seeds)
     changed = np.zeros(len(rows), bool)
@@ -426,8 +433,13 @@ def _solve_chained(items, cart, solved, found, codes, chained, start, solve_rows
                                                                            axis=1))
         if not changed.any():
             return
-    first = rows[int(np.argmax(changed))]
-    previous, walking = start, False  # the slow walk, from the first target that still moved
+    _walk(order, joints, solved, found, codes, chained, start, solve_rows, rows[int(np.argmax(changed))])
+
+
+def _walk(order, joints, solved, found, codes, chained, start, solve_rows, first) -> None:
+    """The slow walk: the chained targets from row `first` on, one by one, each from the last
+    solution before it (`order`: each item's row, None for a joint target with `joints`)."""
+    previous, walking = start, False
     for r, q in zip(order, joints):
         if r is not None:
             walking = walking or r == first

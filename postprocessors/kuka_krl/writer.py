@@ -41,7 +41,7 @@ class _Module:
     dat: list[str]
 
 
-@dataclass
+@dataclass(slots=True)
 class _Variant:
     name: str
     decl: str
@@ -79,6 +79,8 @@ class KrlWriter(KrlStructure):
         self.prefixes = ("X", "F") if self.inline else ("",)
         self._reported: set = set()
         self._numbers: dict[tuple[str, str], int | None] = {}  # (kind, name) -> the cell's controller number
+        self._tool_nos: dict[str, int | None] = {}  # tool -> its TOOL_DATA number (0: the flange)
+        self._base_nos: dict[str, int | None] = {}  # frame -> its BASE_DATA number (0: the world)
         self._orientations: dict[tuple[bool, str], tuple[str, str]] = {}
 
     # -- files ------------------------------------------------------------------------------
@@ -218,8 +220,8 @@ class KrlWriter(KrlStructure):
             ldat = data.ldat(ins.speed, acc_pct, 100.0 if zone_mm is None else zone_mm, ori, circ)
             self.m.dat.append(f"DECL LDAT L{cpdat}={ldat}")
             apo = "" if zone_mm is None else "C_DIS C_DIS"
-            fields = dict(point=point, cont="CONT " if apo else "", vel=vel, cpdat=cpdat, tool=tool, base=base,
-                          version=self.version, apo=apo, approx=f" {apo}" if apo else "")
+            fields = {"point": point, "cont": "CONT " if apo else "", "vel": vel, "cpdat": cpdat, "tool": tool,
+                      "base": base, "version": self.version, "apo": apo, "approx": f" {apo}" if apo else ""}
             if aux is None:
                 self._add("lin_inline", fields)
             else:
@@ -379,26 +381,37 @@ class KrlWriter(KrlStructure):
         return self._numbers[key]
 
     def _tool_no(self, tool: str) -> int | None:
+        """TOOL_DATA number of `tool` (0: the flange); the first use of a tool without one says so
+        (inline style)."""
+        if tool in self._tool_nos:
+            return self._tool_nos[tool]
         if tool == FLANGE:
-            return 0
-        number = self._number("tool", tool)
-        if number is None and self.inline:
-            self._once(("tool", tool), "warning", "inline_frame",
-                       f"tool {tool!r} has no controller number: its moves are written as plain statements "
-                       "with $TOOL as a frame (inline forms select tools by number)")
+            number = 0
+        else:
+            number = self._number("tool", tool)
+            if number is None and self.inline:
+                self._once(("tool", tool), "warning", "inline_frame",
+                           f"tool {tool!r} has no controller number: its moves are written as plain statements "
+                           "with $TOOL as a frame (inline forms select tools by number)")
+        self._tool_nos[tool] = number
         return number
 
     def _base_no(self, item: TargetSolution) -> int | None:
-        if not item.cartesian:
+        if item.pose is None:
             return self.current_base if self.current_base is not None else 0
-        if item.frame == WORLD:
-            number = 0
+        frame = item.frame
+        if frame in self._base_nos:
+            number = self._base_nos[frame]
         else:
-            number = self._number("frame", item.frame)
-            if number is None and self.inline:
-                self._once(("base", item.frame), "warning", "inline_frame",
-                           f"frame {item.frame!r} has no controller number: its moves are written as plain "
-                           "statements with $BASE as a frame (inline forms select bases by number)")
+            if frame == WORLD:
+                number = 0
+            else:
+                number = self._number("frame", frame)
+                if number is None and self.inline:
+                    self._once(("base", frame), "warning", "inline_frame",
+                               f"frame {frame!r} has no controller number: its moves are written as plain "
+                               "statements with $BASE as a frame (inline forms select bases by number)")
+            self._base_nos[frame] = number
         self.current_base = number
         return number
 

@@ -333,16 +333,25 @@ def _blend_room(program, cell, solution: Solution) -> dict[int, dict[int, float]
     robot, base = solution.robot, solution.base
     ends: list[tuple[int, int, np.ndarray, float]] = []  # (index, slot, TCP position in world, path to it)
     previous = None
+    frames: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # frame -> its rotation and origin in world
     for item in solution.items:
         ins = program.instructions[item.index]
         if item.cartesian:
-            world = cell.frame_pose(item.frame) @ item.pose
+            placed = frames.get(item.frame)
+            if placed is None:
+                pose = cell.frame_pose(item.frame)
+                placed = frames[item.frame] = pose.rotation, pose.p
+            # (frame @ pose).position, without composing the orientations (the same R x + p)
+            position = placed[0] @ np.asarray(item.pose.position, dtype=float) + placed[1]
         elif item.joints_sim is not None:
-            world = base @ robot.fk(item.joints_sim) @ cell.tool(ins.tool).tcp
+            position = np.array((base @ robot.fk(item.joints_sim) @ cell.tool(ins.tool).tcp).position)
         else:
             continue
-        position = np.array(world.position)
-        length = math.inf if previous is None else float(np.linalg.norm(position - previous))
+        if previous is None:
+            length = math.inf
+        else:
+            step = position - previous
+            length = math.sqrt(step.dot(step))  # np.linalg.norm of a vector: the root of its dot product
         previous = position
         if isinstance(ins, Circ) and item.slot == 0:
             ends.append((item.index, -2, position, length))  # the via point: its chord joins the next
