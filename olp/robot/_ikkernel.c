@@ -306,8 +306,13 @@ static const double ATAN_32THS[33] = {
  * whose Taylor series to u^9 leaves less than 1e-18 relative. t - k/32 is exact (Sterbenz). */
 static inline double atan_unit(double t)
 {
-    const int k = (int)(t * 32.0 + 0.5);
-    const double tk = 0.03125 * k;
+    /* k = round(32 t) without a float-int conversion on the way: adding 1.5 * 2^52 rounds to an
+     * integer, whose low mantissa bits are k (0..32) */
+    const double round = 6755399441055744.0, shifted = t * 32.0 + round;
+    long long bits;
+    memcpy(&bits, &shifted, sizeof bits);
+    const int k = (int)(bits & 63);
+    const double tk = 0.03125 * (shifted - round);
     const double u = (t - tk) / (1.0 + t * tk), u2 = u * u;
     const double p = u2 * (-1.0 / 3.0 + u2 * (1.0 / 5.0 + u2 * (-1.0 / 7.0 + u2 * (1.0 / 9.0))));
     return ATAN_32THS[k] + (u + u * p);
