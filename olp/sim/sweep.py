@@ -200,18 +200,23 @@ class _Sweeper:
         fresh = []
         keys = [(_ids(p), self.margin[k], self.contact[k], bound_keys[k]) for k, p in enumerate(pairs)]
         self.left = np.full(n, np.nan)  # budget (m) left at the phase's last sample, if due later
-        later, budgets = [], []
+        kept, states = [], []
         for k, key in enumerate(keys):  # a pair that goes on unchanged keeps its state
             state = self._carried.pop(key, None)
             if state is None:
                 fresh.append(k)
             else:
-                self.due[k], self.last[k], self.status[k], self.open[k], self.reach[k], left = state
-                if left == left:  # due after the last phase: the budget left from here on
-                    later.append(k)
-                    budgets.append(float(left))
-        if later:
-            self.due[later] = self._dues(later, phase.t0, budgets)
+                kept.append(k)
+                states.append(state)
+        if kept:
+            due, last, status, opened, reach, left = zip(*states)
+            self.due[kept], self.last[kept], self.status[kept], self.reach[kept] = due, last, status, reach
+            for k, episode in zip(kept, opened):
+                self.open[k] = episode
+            later = [(k, budget) for k, budget in zip(kept, left) if budget == budget]
+            if later:  # due after the last phase: the budget left from here on
+                ks = [k for k, _ in later]
+                self.due[ks] = self._dues(ks, phase.t0, [budget for _, budget in later])
         self._update_many(np.array(fresh, dtype=int), phase.t0, True)
         now = phase.t0
         while n:
@@ -242,8 +247,9 @@ class _Sweeper:
             if state[3] is not None:
                 state[3].end = phase.t0
                 self.episodes.append(state[3])
-        self._carried = {key: (self.due[k], self.last[k], self.status[k], self.open[k], self.reach[k],
-                               self.left[k]) for k, key in enumerate(keys)}
+        due, last, status, reach, left = (a.tolist() for a in (self.due, self.last, self.status, self.reach, self.left))
+        self._carried = {key: (due[k], last[k], status[k], self.open[k], reach[k], left[k])
+                         for k, key in enumerate(keys)}
 
     def _pairs_of(self, phase: Phase) -> tuple[list[Pair], list[bool]]:
         """The pairs to measure in `phase` and whether each may rest on the other; kept on the
