@@ -16,6 +16,10 @@ A tool is measured against its process partners (`process_partners`: the workpie
 picks; `olp.sim.partners`) without its process zone (`tcp_zone` around the TCP, cut out of its
 geometry by `olp.sim.zone`): its contacts there are the work, and its clearance there would hold
 the steps small all along a seam. Against every other body the whole tool counts.
+
+What the path alone gives (its moving frames, the motion bounds along it) and each contact's
+deepest moment are kept on the World (`World.memo`), under keys that hold everything they depend
+on: a check of the same path again reads them instead of working them out.
 """
 
 from __future__ import annotations
