@@ -7,6 +7,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+import numpy as np
+
 from olp.geometry import Pose
 from olp.post.numbers import fixed, fixed_rows
 from olp.postprocessors.ur_script.language import CODEC
@@ -22,6 +24,15 @@ def joints(q, decimals: int = 6) -> str:
     return "[" + ", ".join(fixed(float(v), decimals) for v in q) + "]"
 
 
+def joints_rows(rows, decimals: int = 6) -> list[str]:
+    """joints() of each row of an (N, dof) array, all numbers formatted at once (fixed_rows)."""
+    rows = np.asarray(rows, dtype=float)
+    if not len(rows):
+        return []
+    width = rows.shape[1]
+    return ["[" + ", ".join(text) + "]" for text in fixed_rows(rows, (decimals,) * width, (0,) * width)]
+
+
 def pose_text(text: tuple[str, ...]) -> str:
     return "p[" + ", ".join(text) + "]"
 
@@ -30,8 +41,6 @@ def pose_of(pose: Pose | None) -> str:
     """p[...] of a pose as the codec writes it (None: the zero pose)."""
     if pose is None:
         return "p[0, 0, 0, 0, 0, 0]"
-    import numpy as np
-
     values = CODEC.encode(np.array([pose.position]), np.array([pose.quaternion]))
     return pose_text(fixed_rows(values, CODEC.decimals, CODEC.min_decimals)[0])
 

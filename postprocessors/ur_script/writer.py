@@ -72,6 +72,10 @@ class UrWriter:
         self.declared: set = set()
         self.variants: dict[str, list[_Variant]] = {}
         self.blend_room = _blend_room(program, cell, solution)
+        simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == self.robot.dof]
+        rows = np.array([t.joints_sim for t in simulated]).reshape(len(simulated), self.robot.dof)
+        # (instruction, slot) -> the simulated joints as written, all formatted at once
+        self._joints_text = {(t.index, t.slot): text for t, text in zip(simulated, data.joints_rows(rows, self.qdec))}
         self.i = None
         self.tcp = None
 
@@ -232,7 +236,7 @@ class UrWriter:
         the pose it stands for as an annotation."""
         if item.joints_sim is None:  # unreachable: reported by the solver; the controller's IK decides
             return self._pose_target(item)[0], ""
-        q = data.joints(item.joints_sim, self.qdec)
+        q = self._joints(item)
         if not item.cartesian:
             if item.point is None:
                 return q, ""
@@ -245,11 +249,16 @@ class UrWriter:
     def _pose_target(self, item: TargetSolution) -> tuple[str, str]:
         """A path move's target: the pose in its feature, and the joints as annotation if inline."""
         pose = self._in_feature(data.pose_text(item.text), item.frame)
-        q = None if item.joints_sim is None else data.joints(item.joints_sim, self.qdec)
+        q = None if item.joints_sim is None else self._joints(item)
         if item.point is None:
             return pose, "" if q is None else f"q={q}"
         value = (pose, q) if q is not None else (pose,)
         return self._variable(item, value, ("p", "q") if q is not None else ("p",))[0], ""
+
+    def _joints(self, item: TargetSolution) -> str:
+        """The simulated joints of `item` as a list [q1, ..., q6] (rad)."""
+        text = self._joints_text.get((item.index, item.slot))
+        return data.joints(item.joints_sim, self.qdec) if text is None else text
 
     def _variable(self, item: TargetSolution, value: tuple, kinds: tuple[str, ...]) -> tuple[str, ...]:
         """The globals of a taught point (declared on first use): (p_NAME, q_NAME) or (q_NAME,)."""

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from olp.post.names import NameRules, NameTable
-from olp.post.numbers import NonFiniteNumber, fixed, significant
+from olp.post.numbers import NonFiniteNumber, fixed, fixed_rows, significant
 from olp.post.templates import TemplateError, Templates
 from olp.postprocessors.abb_rapid.language import RULES as RAPID
 from olp.postprocessors.kuka_krl.language import RULES as KRL
@@ -40,6 +40,17 @@ def test_fixed_reads_back_to_the_rounded_value(value, decimals):
     assert abs(float(text) - value) <= 0.5 * 10.0**-decimals * (1 + 1e-9) + 1e-9 * abs(value)
 
 
+@given(st.lists(st.lists(st.floats(-1e5, 1e5, allow_nan=False) | st.sampled_from([0.0, -0.0, 0.5, -0.00049, 1e-9]),
+                         min_size=6, max_size=6), max_size=20),
+       st.sampled_from([((3, 3, 3, 4, 4, 4), (1,) * 6), ((6,) * 6, (0,) * 6), ((4, 4, 2, 2, 0, 0), (2, 2, 2, 2, 0, 0)),
+                        ((3,) * 6, (3,) * 6), ((5, 5, 5, 1, 1, 1), (1, 1, 1, 1, 1, 1))]))
+def test_fixed_rows_is_fixed_of_every_value(rows, decimals):
+    """The bulk form the posts write points with gives fixed()'s text for every number."""
+    places, least = decimals
+    expected = [tuple(fixed(v, d, m) for v, d, m in zip(row, places, least)) for row in rows]
+    assert fixed_rows(rows, places, least) == expected
+
+
 def test_numbers_ignore_the_locale():
     for name in ("de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8"):
         try:
@@ -62,6 +73,15 @@ def test_names_respect_each_languages_length_and_reserved_words():
     assert krl.name("END", "point") == "END_1" and krl.name("home", "point", ("X", "F")) == "home_1"  # XHOME
     assert rapid.name("MoveL", "point") == "MoveL_1" and rapid.name("z10", "point") == "z10_1"
     assert rapid.name("_hidden", "point") == "p_hidden" and krl.name("1st", "point") == "P1st"
+
+
+def test_names_with_other_letters_or_several_prefixes():
+    krl = NameTable(KRL)
+    assert krl.name("Pünkt", "point", ("X", "F")) == "P_nkt" and krl.name("9", "point") == "P9"
+    assert krl.name("a", "point", ("X", "F", "L")) == "a" and not krl.is_free("La")
+    assert krl.name("XA", "point") == "XA_1"  # XA is taken as the X form of point a
+    rapid = NameTable(RAPID)
+    assert rapid.name("_x", "point") == "p_x" and rapid.name("Ωmega", "point") == "p_mega"
 
 
 def test_names_are_unique_case_insensitively_and_stable():
@@ -93,6 +113,14 @@ def test_templates_render_and_explain_mistakes():
         Templates({"move": ""}, {"nope": ""})
     with pytest.raises(TemplateError, match=r"uses @\{speed\}.*its fields are: approx, target"):
         Templates({"move": "LIN @speed"}).render("move", target="P1", approx="")
+
+
+def test_templates_write_fields_as_text_and_keep_other_characters():
+    templates = Templates({"one": "100 % @v", "none": "%{PE} 50%", "many": "@a,@{b}x @a @@ {c} %s"})
+    assert templates.render("one", v=2.5) == "100 % 2.5"
+    assert templates.render("none") == "%{PE} 50%"
+    assert templates.render("many", a=1, b="B") == "1,Bx 1 @ {c} %s"
+    assert templates.render("one", v=(1, 2)) == "100 % (1, 2)"  # a tuple is one value
 
 
 # -- one splitter for KRL aggregates and TP argument lists (olp.post.text.split_top) -----------
