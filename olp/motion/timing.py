@@ -171,8 +171,10 @@ def _rest_to_rest(solver) -> np.ndarray | None:
     """The grid velocities s' of toppra's TOPPRA.compute_parameterization(0, 0) with the seidel
     solver: the same stage-wise solves with the same arguments, in the same order, so the same
     numbers, without the per-stage bookkeeping of toppra's Python loop (argument checks, logging
-    tests, arrays of each stage's results we do not use). None where toppra returns None (the
-    path is not controllable); NaNs where its forward pass gives up."""
+    tests, arrays of each stage's results we do not use), and without the solves whose answer is
+    known (a set's lower end where the next one reaches rest: 0, which toppra gets up to rounding).
+    None where toppra returns None (the path is not controllable); NaNs where its forward pass
+    gives up."""
     from toppra.constants import MAX_TRIES, SMALL, TINY
 
     n = solver.get_no_stages()
@@ -182,12 +184,15 @@ def _rest_to_rest(solver) -> np.ndarray | None:
     upper = np.zeros(solver.get_no_vars())
     upper[0], upper[1] = 1e-9, -1.0
     lower = -upper
-    # the controllable sets K[i] = (lo[i], hi[i]), backwards from rest at the end
+    # the controllable sets K[i] = (lo[i], hi[i]), backwards from rest at the end. Every constraint
+    # here holds at rest (x = s'^2 = 0 and u = s'' = 0: the rows have no constant part and the speed
+    # bound starts at 0), so where the next set reaches down to rest this one does too: lo[i] = 0
+    # without the solve (whose answer there is 0 up to rounding, below 4e-15)
     lo, hi = [0.0] * (n + 1), [0.0] * (n + 1)
     solver.setup_solver()
     for i in range(n - 1, -1, -1):
         x_hi = solve(i, None, upper, nan, nan, lo[i + 1], hi[i + 1])[1]
-        x_lo = solve(i, None, lower, nan, nan, lo[i + 1], hi[i + 1])[1]
+        x_lo = 0.0 if lo[i + 1] == 0.0 else solve(i, None, lower, nan, nan, lo[i + 1], hi[i + 1])[1]
         if x_lo < 0:
             x_lo = 0.0
         if math.isnan(x_lo) or math.isnan(x_hi):
