@@ -17,7 +17,7 @@ from typing import Callable
 
 from olp.cell.model import FLANGE, WORLD
 from olp.post.api import Issue
-from olp.program.instructions import Gripper
+from olp.program.instructions import Gripper, targets_of
 from olp.program.targets import CartesianTarget, JointTarget
 from olp.program.validate import label
 
@@ -40,6 +40,7 @@ class CheckContext:
         self.seen: set = set()
         self._targets: dict[int, tuple] = {}
         self._numbers: dict[tuple[str, str], int | None] = {}
+        self._judged: set = set()  # (rule, name): numbering already judged (a verdict is said once)
 
     def add(self, severity, kind, message, index=None, once=None) -> None:
         if once is not None:
@@ -70,7 +71,9 @@ class CheckContext:
         """The resolved targets of instruction `i` (looked up once)."""
         found = self._targets.get(i)
         if found is None:
-            found = self._targets[i] = self.program.resolved_targets(self.program.instructions[i])
+            refs = targets_of(self.program.instructions[i])
+            resolve = self.program.resolve  # Program.resolved_targets, without a generator per move
+            found = self._targets[i] = (resolve(refs[0]),) if len(refs) == 1 else tuple([resolve(t) for t in refs])
         return found
 
     def number(self, kind: str, name: str) -> int | None:
@@ -94,14 +97,18 @@ class CheckContext:
 
     def numbering(self, ins, i: int, tool: NumberRule, frame: NumberRule) -> None:
         """The move's tool (unless the bare flange) and the frames of its Cartesian points have
-        numbers the language can select; each one that has not is an error, said once."""
-        if ins.tool != FLANGE:
+        numbers the language can select; each one that has not is an error, said once (so each
+        name is judged once)."""
+        judged = self._judged
+        if ins.tool != FLANGE and (tool, ins.tool) not in judged:
+            judged.add((tool, ins.tool))
             number = self.number("tool", ins.tool)
             if not tool.allows(number):
                 self.add("error", "numbering", f"{self.where(i)}: {tool.says(ins.tool, number)}", i,
                          once=("tool", ins.tool))
         for target in self.targets(i):
-            if isinstance(target, CartesianTarget) and target.frame != WORLD:
+            if isinstance(target, CartesianTarget) and target.frame != WORLD and (frame, target.frame) not in judged:
+                judged.add((frame, target.frame))
                 number = self.number("frame", target.frame)
                 if not frame.allows(number):
                     self.add("error", "numbering", f"{self.where(i)}: {frame.says(target.frame, number)}", i,
@@ -111,6 +118,8 @@ class CheckContext:
         """A path move's points: joint targets are written as the Cartesian `point_type` the robot
         reaches there, and all points in the frame of the last one (`frame_rule` says how)."""
         targets = self.targets(i)
+        if len(targets) == 1 and not isinstance(targets[0], JointTarget):  # a LIN to a point: nothing to say
+            return
         if any(isinstance(t, JointTarget) for t in targets):
             self.add("info", "converted", f"{self.where(i)}: a joint target on a path move is written as the "
                      f"{point_type} the robot reaches there", i)

@@ -73,6 +73,8 @@ class TpWriter(TpStructure):
         self.part: _Part | None = None
         self.point_names: dict[tuple, str] = {}
         self.point_keys: dict[str, list] = {}
+        self._numbers: dict[tuple[str, str], int] = {}  # ("tool" | "frame", name) -> UT / UF number
+        self._configs: dict = {}  # FanucConfig -> its text
 
     # -- the program ------------------------------------------------------------------------
 
@@ -223,9 +225,14 @@ class TpWriter(TpStructure):
     def _frames(self, item: TargetSolution, tool: str) -> tuple[int, int]:
         """UF and UT of a position, writing UFRAME_NUM / UTOOL_NUM where they change."""
         part = self.part
-        ut = 0 if tool == FLANGE else int(self.cell.tool(tool).number or 0)
-        if item.cartesian:
-            uf = 0 if item.frame == WORLD else int(self.cell.frame(item.frame).number or 0)
+        ut = self._numbers.get(("tool", tool))
+        if ut is None:
+            ut = self._numbers["tool", tool] = 0 if tool == FLANGE else int(self.cell.tool(tool).number or 0)
+        if item.pose is not None:
+            uf = self._numbers.get(("frame", item.frame))
+            if uf is None:
+                uf = self._numbers["frame", item.frame] = \
+                    0 if item.frame == WORLD else int(self.cell.frame(item.frame).number or 0)
         else:
             uf = part.uf if part.uf is not None else 0
         if uf != part.uf:
@@ -249,12 +256,13 @@ class TpWriter(TpStructure):
                 values = wpr_text(self.world.inv() @ item.pose)
             else:
                 values = tuple(item.text) if item.text is not None else wpr_text(item.pose)
-            config = str(item.flags.fanuc) if item.flags is not None and item.flags.fanuc else "N U T, 0, 0, 0"
+            config = self._config(item.flags.fanuc) if item.flags is not None and item.flags.fanuc \
+                else "N U T, 0, 0, 0"
         else:
             values = tuple(fixed(float(v), 3, 3) for v in self.robot.to_controller_deg(item.joints_sim))
             config = None
-        ext = tuple((fixed(v, 3, 3), a.unit) for v, a in zip(self.solution.ext_display(item),
-                                                              self.solution.external_axes))
+        ext = () if item.ext is None else tuple(
+            (fixed(v, 3, 3), a.unit) for v, a in zip(self.solution.ext_display(item), self.solution.external_axes))
         # a joint position does not depend on the frames: one P[n] whatever UF/UT are active
         key = (uf, ut, config, values, ext) if config is not None else (None, None, None, values, ext)
         part = self.part
@@ -266,6 +274,13 @@ class TpWriter(TpStructure):
         part.positions.append(_Position(number, comment, uf, ut, config, values, ext))
         part.keys[full_key] = number
         return _ref(number, comment)
+
+    def _config(self, fanuc) -> str:
+        """The CONFIG text of a FanucConfig (a program has a few, written over and over)."""
+        text = self._configs.get(fanuc)
+        if text is None:
+            text = self._configs[fanuc] = str(fanuc)
+        return text
 
     def _point_comment(self, point: str, key) -> str:
         """The position comment of a taught point: its name, or NAME_2 ... where the same point is
@@ -335,6 +350,7 @@ def _count(lines) -> int:
 
 
 def _position_lines(p: _Position) -> list[str]:
+    """The /POS lines of a position (the usual Cartesian one as one text: the file joins them by line ends)."""
     head = f'P[{p.number}:"{p.comment}"]{{' if p.comment is not None else f"P[{p.number}]{{"
     out = [head, "   GP1:"]
     if p.config is None:
@@ -343,8 +359,12 @@ def _position_lines(p: _Position) -> list[str]:
         out.append("\t" + ",\t".join(j[:3]) + ",")
         out.append("\t" + ",\t".join(j[3:]))
     else:
-        out.append(f"\tUF : {p.uf}, UT : {p.ut},\t\tCONFIG : '{p.config}',")
         x, y, z, w, pp, r = p.values
+        if not p.ext:  # the usual position, as one text of its lines
+            return [f"{head}\n   GP1:\n\tUF : {p.uf}, UT : {p.ut},\t\tCONFIG : '{p.config}',\n"
+                    f"\tX = {x:>10}  mm,\tY = {y:>10}  mm,\tZ = {z:>10}  mm,\n"
+                    f"\tW = {w:>10} deg,\tP = {pp:>10} deg,\tR = {r:>10} deg\n}};"]
+        out.append(f"\tUF : {p.uf}, UT : {p.ut},\t\tCONFIG : '{p.config}',")
         out.append(f"\tX = {x:>10}  mm,\tY = {y:>10}  mm,\tZ = {z:>10}  mm,")
         out.append(f"\tW = {w:>10} deg,\tP = {pp:>10} deg,\tR = {r:>10} deg")
     if p.ext:  # the extended axes of the robot's group (a track, a positioner) after its six
