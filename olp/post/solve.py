@@ -23,7 +23,7 @@ from olp.motion.resolve import TargetResolver
 from olp.post.api import Issue
 from olp.post.kinematics import ArmSolver, Constraints
 from olp.post.numbers import fixed_rows
-from olp.program.instructions import Circ, Lin, Spline, targets_of
+from olp.program.instructions import Circ, Lin, Ptp, Spline, targets_of
 from olp.program.program import Program
 from olp.program.targets import CartesianTarget, JointTarget, PointRef, Target
 from olp.program.validate import label
@@ -256,7 +256,15 @@ def _items(program: Program, cell: Cell, robot, at: _Mechanisms) -> tuple[list[T
     items: list[TargetSolution] = []
     issues: list[Issue] = []
     resolve = program.resolve
+    append, fixed_axes = items.append, not at.axes
     for i, ins in enumerate(program.instructions):
+        if fixed_axes and (type(ins) is Ptp or type(ins) is Lin):  # the usual move: one point, its own frame
+            ref = ins.target
+            target = resolve(ref)
+            if isinstance(target, CartesianTarget):
+                append(TargetSolution(i, 0, target, ref.name if isinstance(ref, PointRef) else None, ins.tool,
+                                      target.frame, target.pose))
+                continue
         refs = targets_of(ins)
         if not refs:
             continue
@@ -364,11 +372,11 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
         start = planned[(first, max(k for i, k in planned if i == first))][0]
     _solve_chained(items, cart, solved, found, codes, ~seeded & ~known, start, solve_rows,
                    walk=not solver.closed_form)
-    for r, t in enumerate(cart):
+    for r, (t, ok, q, code) in enumerate(zip(cart, found.tolist(), solved, codes.tolist())):
         if t.joints_sim is not None:
             t.code = None
-        elif found[r]:
-            t.joints_sim, t.code = solved[r], int(codes[r])
+        elif ok:
+            t.joints_sim, t.code = q, code
         else:
             why = "no solution with the taught configuration" if wanted[r] != ANY else "the pose is out of reach"
             issues.append(_issue(program, t, "error", "reach", f"no joint solution ({why})"))
@@ -501,16 +509,17 @@ def _solve_written(program, at: _Mechanisms, solver, codec, cart, positions, qua
     good = sim & found
     flags = iter(solver.flags_batch(q[good], codes[good]))
     moved = np.max(np.abs(q - seeds), axis=1)
-    for r, t in enumerate(cart):
-        t.text = texts[r]
-        if not sim[r]:
+    far = (moved > WRITTEN_TOLERANCE).tolist()
+    for r, (t, text, simulated, ok, joints) in enumerate(zip(cart, texts, sim.tolist(), found.tolist(), q)):
+        t.text = text
+        if not simulated:
             continue
-        if not found[r]:
+        if not ok:
             issues.append(_issue(program, t, "error", "rounding",
                                  "rounded to the file's precision it has no solution on its branch"))
             continue
-        t.joints, t.flags = q[r], next(flags)
-        if moved[r] > WRITTEN_TOLERANCE:
+        t.joints, t.flags = joints, next(flags)
+        if far[r]:
             axis = solver.robot.axis_names[int(np.argmax(np.abs(q[r] - t.joints_sim)))]
             issues.append(_issue(
                 program, t, "warning", "singularity",
