@@ -202,6 +202,9 @@ class ResolversAt:
         poses = np.asarray(poses, dtype=float)
         key = self.key
         if all(ext is None for ext in exts):  # no external axes: the cell as placed
+            frames, tools = list(frames), list(tools)
+            if frames and frames.count(frames[0]) == len(frames) and tools.count(tools[0]) == len(tools):
+                return self.resolver(None).flanges(frames[:1], poses, tools[:1])  # one frame, one tool
             groups = _groups(zip(frames, tools))
             keys = None
         else:
@@ -351,8 +354,14 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
         cands = solver.candidates(flange, np.where(seeded, seeds[:, 3], 0.0))
 
         def solve_rows(rows, s):
-            whole = len(rows) == n and rows[0] == 0 and np.all(np.diff(rows) == 1)  # no copy of all solutions
-            return solver.select(cands if whole else cands.take(rows), s, Constraints(wanted[rows]))
+            if 2 * len(rows) < n:
+                return solver.select(cands.take(rows), s, Constraints(wanted[rows]))
+            # most rows (a round after the first changes nearly all seeds): all of them, without
+            # copying their solutions; each row is chosen on its own, the others' answers are dropped
+            every = np.zeros((n, robot.dof))
+            every[rows] = s
+            q, ok, code = solver.select(cands, every, Constraints(wanted))
+            return q[rows], ok[rows], code[rows]
     else:
         solve_rows = lambda rows, s: solver.solve(flange[rows], s, Constraints(wanted[rows]))  # noqa: E731
     solved = np.zeros((n, robot.dof))
