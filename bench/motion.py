@@ -11,13 +11,21 @@ measured in the same run, on the same machine under the same load: the batched T
 Jacobian of every sample of the planned trajectory (`olp.robot.batch.tcp_jacobian`, which the
 planner itself calls once for the trajectory's TCP); the table prints planning time over it.
 
-    python bench/motion.py [--robot NAME] [--moves 200] [--repeat 3]
+    python bench/motion.py [--robot NAME] [--moves 200] [--repeat 3] [--layers]
+
+--layers: where the planning time goes, per package (olp.robot, olp.motion, olp.geometry, ...):
+each function's own time plus that of the library code (numpy, scipy, toppra) it calls directly,
+from one planning run under cProfile (its per-call overhead weighs many small calls more: shares,
+not timings).
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
+import cProfile
 import os
+import pstats
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -96,7 +104,33 @@ def bench(name: str, n_moves: int, repeat: int) -> dict:
     blended = sum(1 for m in moves if m.zone or getattr(m, "zone_fraction", None))
     return dict(robot=name, moves=len(moves), kinds=kinds, blended=blended, duration=traj.duration,
                 wall=wall, plan=cpu, ratio=traj.duration / cpu, samples=len(traj.t), warnings=len(traj.warnings),
-                yardstick=yardstick)
+                yardstick=yardstick, program=(robot, start, moves))
+
+
+def layers(robot, start, moves) -> dict[str, float]:
+    """Share of one planning run's time per olp package (the library code a function calls
+    directly counted with that function's package)."""
+    profile = cProfile.Profile()
+    profile.enable()
+    plan_instructions(robot, moves, start=start)
+    profile.disable()
+    stats = pstats.Stats(profile).stats
+
+    def package(filename: str) -> str | None:
+        parts = filename.replace(os.sep, "/").split("/olp/")
+        return None if len(parts) < 2 else "olp." + parts[-1].split("/")[0].removesuffix(".py")
+
+    share: collections.Counter = collections.Counter()
+    for (filename, _, _), (_, _, own, _, callers) in stats.items():
+        mine = package(filename)
+        if mine is not None:
+            share[mine] += own
+            continue
+        for (caller, _, _), (_, _, _, inclusive) in callers.items():
+            if package(caller) is not None:
+                share[package(caller)] += inclusive
+    total = sum(share.values()) or 1.0
+    return {k: v / total for k, v in share.most_common()}
 
 
 def main() -> None:
@@ -104,13 +138,16 @@ def main() -> None:
     parser.add_argument("--robot", action="append", help="robot name (repeatable); default: all")
     parser.add_argument("--moves", type=int, default=200)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--layers", action="store_true", help="print where the planning time goes, per package")
     args = parser.parse_args()
     worst = (np.inf, "")
     names = args.robot or [n for n in robot_names() if n in WORKING] + [n for n in robot_names() if n not in WORKING]
     print(f"{'robot':22} {'moves':>5} {'P/L/C/S':>13} {'blend':>5} {'program s':>10} {'wall s':>7} {'cpu s':>7} "
           f"{'ms/move':>7} {'x real time':>11} {'samples':>8} {'FK+J ms':>8} {'plan/FK+J':>9}")
+    programs = []
     for name in names:
         r = bench(name, args.moves, args.repeat)
+        programs.append((name, r["program"]))
         k = r["kinds"]
         mix = f"{k['Ptp']}/{k['Lin']}/{k['Circ']}/{k['Spline']}"
         verdict = "ok" if r["ratio"] >= GOAL else "BELOW GOAL"
@@ -121,6 +158,10 @@ def main() -> None:
               f"{1000 * r['yardstick']:8.1f} {r['plan'] / r['yardstick']:8.0f}x  {verdict}")
     print(f"slowest planning: {worst[0]:.0f}x faster than real time ({worst[1]}); goal: >= {GOAL:.0f}x on every "
           "robot (program duration / planning CPU time)")
+    if args.layers:
+        print("share of planning time per package (cProfile: own time plus the library code called directly)")
+        for name, program in programs:
+            print(f"{name:22} " + "  ".join(f"{k} {100 * v:.0f}%" for k, v in layers(*program).items() if v >= 0.005))
 
 
 if __name__ == "__main__":
