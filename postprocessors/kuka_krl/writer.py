@@ -308,12 +308,19 @@ class KrlWriter(KrlStructure):
         A point reached with different S/T, tool or base gets a second declaration."""
         kind, text = self._decl(item)
         original = item.point
-        if original is None:
+        dat = self.m.dat
+        if original is None:  # an inline target: a fresh P<n> (not a taught point's name), declared once
             n, points = self.counts["auto"] + 1, self.program.points
-            while f"P{n}" in points:  # not a taught point's name
-                n += 1
-            self.counts["auto"] = n
             original = f"P{n}"
+            while original in points:
+                n += 1
+                original = f"P{n}"
+            self.counts["auto"] = n
+            name = self._point_name(original)
+            dat.append(f"DECL {kind} {'X' if self.inline else ''}{name}={text}")
+            if fdat is not None:
+                dat.append(f"DECL FDAT F{name}={data.fdat(*fdat)}")
+            return name
         variants = self.variants.get(original)
         if variants is None:
             variants = self.variants[original] = []
@@ -330,7 +337,6 @@ class KrlWriter(KrlStructure):
                         f"again as {name!r}: this move reaches it with a different configuration, tool or base")
         v = _Variant(name, text, fdat)
         variants.append(v)
-        dat = self.m.dat
         dat.append(f"DECL {kind} {'X' if self.inline else ''}{name}={text}")
         if fdat is not None:
             dat.append(f"DECL FDAT F{name}={data.fdat(*fdat)}")
