@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import re
+from functools import lru_cache
 
 from olp.geometry import Pose
 from olp.post.numbers import fixed
@@ -33,8 +34,13 @@ def extjoint(values=()) -> str:
 
 
 def robtarget(text: tuple[str, ...], cf: tuple[int, int, int, int], ext=()) -> str:
-    x, y, z, *q = text
-    return f"[[{x},{y},{z}],[{','.join(q)}],[{','.join(str(c) for c in cf)}],{extjoint(ext)}]"
+    x, y, z, q1, q2, q3, q4 = text
+    return f"[[{x},{y},{z}],[{q1},{q2},{q3},{q4}],{_confdata(tuple(cf))},{extjoint(ext) if ext else EXTERNAL}]"
+
+
+@lru_cache(maxsize=1024)  # a program writes the same few over and over
+def _confdata(cf: tuple[int, ...]) -> str:
+    return f"[{','.join(str(c) for c in cf)}]"
 
 
 def jointtarget(degrees, ext=()) -> str:

@@ -290,7 +290,8 @@ class RapidWriter(RapidStructure):
             return self._runtime_target(item.runtime)
         if item.cartesian:
             cf = (0, 0, 0, 0) if item.flags is None else _cf(item.flags.abb)
-            kind, value = "robtarget", data.robtarget(item.text, cf, self.solution.ext_display(item))
+            kind, value = "robtarget", data.robtarget(item.text, cf, () if item.ext is None
+                                                      else self.solution.ext_display(item))
         else:
             kind, value = "jointtarget", data.jointtarget(self.solution.robot.to_controller_deg(item.joints_sim),
                                                           self.solution.ext_display(item))
