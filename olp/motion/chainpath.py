@@ -47,31 +47,32 @@ class ChainPath:
 
     def __init__(self, robot, pieces: list[Piece], override: float) -> None:
         q = np.vstack([p.q for p in pieces])
-        tcp = np.vstack([p.tcp for p in pieces])
-        owner = np.concatenate([np.full(len(p.q), p.index) for p in pieces])
+        sizes = [len(p.q) for p in pieces]
+        owner = np.repeat([p.index for p in pieces], sizes)
         lim = per_sample_limits(robot, pieces, override)
-        piece_id = np.repeat(np.arange(len(pieces)), [len(p.q) for p in pieces])
+        piece_id = np.repeat(np.arange(len(pieces)), sizes)
         # the pieces' own unit tangents where they are exact: blend ends (on the moves) and chain ends
         slope = np.full(q.shape, np.nan)
-        first = np.cumsum([0] + [len(p.q) for p in pieces])[:-1]
+        first = np.cumsum([0] + sizes)[:-1]
         for k, p in enumerate(pieces):
             for j, t in zip((first[k], first[k] + len(p.q) - 1), p.tangents):
                 if t is not None:
                     slope[j] = t
         keep = np.concatenate([[True], np.linalg.norm(np.diff(q, axis=0), axis=1) > 1e-9])
-        self.q, self.tcp, self.owner, self.lim = q[keep], tcp[keep], owner[keep], lim[keep]
+        self.q, self.owner, self.lim = q[keep], owner[keep], lim[keep]
         self.piece_id = piece_id[keep]
         slope = slope[keep]
         self.s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.q, axis=0), axis=1))])
         self.length = float(self.s[-1])
-        self.pieces = np.unique(self.piece_id)
+        starts = np.concatenate([[0], np.flatnonzero(np.diff(self.piece_id)) + 1])  # piece_id rises
+        self.pieces = self.piece_id[starts]  # (np.unique of it)
         # C2 within pieces, C1 where they meet: one global C2 spline would ring, a blend's
         # curvature leaking into the straight parts next to it
         known = np.flatnonzero(np.isfinite(slope[:, 0]))
         self.spline = joined_spline(self.s, self.q, {int(j): slope[j] for j in known})
         self.cartesian = any(p.cartesian for p in pieces)
         self.chain, self.tool = robot.chain, pieces[0].tool if pieces[0].tool is not None else np.eye(4)
-        self.bounds = np.array([self.s[np.argmax(self.piece_id == k)] for k in self.pieces] + [self.length])
+        self.bounds = np.append(self.s[starts], self.length)  # where each piece starts, and the end
         self.n = robot.dof
         self._rates = None
         self._rate_slope = None
