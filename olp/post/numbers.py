@@ -8,8 +8,8 @@ worse, read a 0), so it raises at once.
 from __future__ import annotations
 
 import math
-import re
 from functools import lru_cache
+from operator import itemgetter
 
 import numpy as np
 
@@ -71,54 +71,58 @@ def integer(value: float) -> str:
 
 
 def fixed_rows(values, decimals, min_decimals) -> list[tuple[str, ...]]:
-    """fixed() for every row of an (N, m) array, column j with decimals[j] / min_decimals[j].
+    """fixed() for every row of an (N, m) array, column j with decimals[j] / min_decimals[j]."""
+    return fixed_rows_read(values, decimals, min_decimals)[0]
 
-    All values as one text (one %-format call, row by row), the trailing zeros and the signs of
-    zero fixed by one regular expression each, then cut into rows again; columns that keep
-    different numbers of decimals are done a column at a time."""
+
+def fixed_rows_read(values, decimals, min_decimals) -> tuple[list[tuple[str, ...]], np.ndarray]:
+    """fixed_rows() and the numbers a reader gets back from those texts (float of each), (N, m).
+
+    Each value's decimal digits are found as an integer k = round(value * 10^d), exact unless the
+    product lies within 1e-6 of a half (those few go through fixed() one by one): the text is then
+    the value written with d minus k's trailing zeros decimals (the same digits: rounding to fewer
+    places cannot move a value already that close to a multiple of them), all values of one
+    precision in one %-format call, and the number read back is k / 10^d (a correctly rounded
+    division, as float() of the text is)."""
     values = np.asarray(values, dtype=float)
     if values.size and not np.all(np.isfinite(values)):
         raise NonFiniteNumber(f"{values[~np.isfinite(values)][0]!r} cannot be written to a controller file")
     if not len(values) or values.ndim != 2 or not values.shape[1]:
-        return [()] * len(values)
-    width = values.shape[1]
-    if len(set(min_decimals)) == 1 and (all(d > m for d, m in zip(decimals, min_decimals))
-                                        or all(d <= m for d, m in zip(decimals, min_decimals))):
-        row = "".join(f"%.{d}f\n" for d in decimals)
-        lines = _fixed_text((row * len(values)) % tuple(values.ravel().tolist()), set(decimals),
-                            decimals[0] > min_decimals[0], min_decimals[0])
-        return list(zip(*[iter(lines)] * width))
-    columns = []
-    for column, d, m in zip(values.T.tolist(), decimals, min_decimals):
-        columns.append(_fixed_text((f"%.{d}f\n" * len(column)) % tuple(column), {d}, d > m, m))
-    return list(zip(*columns))
-
-
-def _fixed_text(text: str, decimals: set[int], strip: bool, minimum: int) -> list[str]:
-    """Lines of fixed-point numbers ('%.nf' each, n in `decimals`): trailing zeros dropped down to
-    `minimum` decimals (if `strip`), -0 written as 0. Plain str.replace passes where they do:
-    a zero before a line end goes while any goes, the point stops them."""
-    if strip and minimum <= 1:
-        for _ in range(max(decimals)):
-            shorter = text.replace("0\n", "\n")
-            if len(shorter) == len(text):
-                break
-            text = shorter
-        text = text.replace(".\n", ".0\n" if minimum else "\n")
-        zeros = {"-0.0" if minimum else "-0"}
-    elif strip:
-        text = _trailing(minimum).sub(r"\1", text)
-        zeros = {"-0." + "0" * minimum}
-    else:
-        zeros = {"-0." + "0" * d if d else "-0" for d in decimals}
-    text = "\n" + text
-    for zero in zeros:  # twice: a run of them shares the line ends between two matches
-        for _ in range(2):
-            text = text.replace(f"\n{zero}\n", f"\n{zero[1:]}\n")
-    return text[1:].split("\n")[:-1]
-
-
-@lru_cache(maxsize=16)
-def _trailing(minimum: int) -> re.Pattern:
-    """Trailing zeros after the first `minimum` decimals."""
-    return re.compile(rf"(\.\d{{{minimum}}}\d*?)0+$", re.M)
+        return [()] * len(values), np.zeros(values.shape)
+    n, width = values.shape
+    places = np.broadcast_to(np.asarray(decimals, dtype=np.int64), values.shape)
+    least = np.broadcast_to(np.minimum(np.asarray(min_decimals, dtype=np.int64), places[0]), values.shape)
+    scale = 10.0 ** places
+    scaled = values * scale
+    k = np.rint(scaled)
+    exact = (np.abs(scaled - k) < 0.5 - 1e-6) & (np.abs(scaled) < 1e9)
+    digits = np.abs(np.where(exact, k, 0.0)).astype(np.int64)
+    shown = places.copy()  # decimals written: d less the trailing zeros, down to the minimum
+    for _ in range(int(np.max(places - least, initial=0))):
+        drop = (digits % 10 == 0) & (shown > least)
+        shown -= drop
+        digits = np.where(drop, digits // 10, digits)
+    zero = exact & (k == 0)
+    shown[zero] = least[zero]  # 0 with the least decimals, and never '-0'
+    written = np.where(zero, 0.0, values).ravel()
+    numbers = (k / scale + 0.0).ravel()  # + 0.0: -0.0 reads back as 0.0, as the text '0' does
+    group = np.where(exact, shown, -1).ravel()  # -1: near a half, through fixed()
+    order = np.argsort(group, kind="stable")
+    ends = np.append(np.flatnonzero(np.diff(group[order])) + 1, len(order)).tolist()
+    pieces: list[str] = []
+    start = 0
+    for end in ends:
+        where = order[start:end]
+        d = int(group[where[0]])
+        if d >= 0:
+            pieces += ((f"%.{d}f\n" * len(where)) % tuple(written[where].tolist())).split("\n")[:-1]
+        else:
+            for r in where.tolist():
+                row, column = divmod(r, width)
+                pieces.append(fixed(float(values[row, column]), int(places[row, column]), int(min_decimals[column])))
+                numbers[r] = float(pieces[-1])
+        start = end
+    back = np.empty_like(order)
+    back[order] = np.arange(len(order))
+    flat = itemgetter(*back.tolist())(pieces) if len(pieces) > 1 else tuple(pieces)
+    return list(zip(*[iter(flat)] * width)), numbers.reshape(n, width)

@@ -11,7 +11,6 @@ from that last solution, i.e. from exactly the numbers the controller reads: an 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from itertools import chain
 from typing import Protocol
 
 import numpy as np
@@ -22,7 +21,7 @@ from olp.geometry import rotations as rot
 from olp.motion.resolve import TargetResolver
 from olp.post.api import Issue
 from olp.post.kinematics import ArmSolver, Constraints
-from olp.post.numbers import fixed_rows
+from olp.post.numbers import fixed_rows_read
 from olp.program.instructions import Circ, Lin, Ptp, Spline, targets_of
 from olp.program.program import Program
 from olp.program.targets import CartesianTarget, JointTarget, PointRef, Target
@@ -504,9 +503,8 @@ def _last_samples(trajectory, dof: int) -> dict[int, np.ndarray]:
 
 def _solve_written(program, at: _Mechanisms, solver, codec, cart, positions, quats, issues) -> None:
     values = codec.encode(positions, quats)
-    texts = fixed_rows(values, codec.decimals, codec.min_decimals)
-    numbers = np.fromiter(map(float, chain.from_iterable(texts)), float, values.size)
-    written = codec.decode(numbers.reshape(values.shape))
+    texts, numbers = fixed_rows_read(values, codec.decimals, codec.min_decimals)  # as written, as read back
+    written = codec.decode(numbers)
     flange = at.flanges(cart, written)
     sim = np.array([t.joints_sim is not None for t in cart])
     for t in cart:

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from olp.post.names import NameRules, NameTable
-from olp.post.numbers import NonFiniteNumber, fixed, fixed_rows, significant
+from olp.post.numbers import NonFiniteNumber, fixed, fixed_rows, fixed_rows_read, significant
 from olp.post.templates import TemplateError, Templates
 from olp.postprocessors.abb_rapid.language import RULES as RAPID
 from olp.postprocessors.kuka_krl.language import RULES as KRL
@@ -49,6 +49,23 @@ def test_fixed_rows_is_fixed_of_every_value(rows, decimals):
     places, least = decimals
     expected = [tuple(fixed(v, d, m) for v, d, m in zip(row, places, least)) for row in rows]
     assert fixed_rows(rows, places, least) == expected
+    texts, numbers = fixed_rows_read(rows, places, least)  # and the numbers are what a reader gets
+    assert texts == expected
+    read = [[float(t) for t in row] for row in expected]
+    assert all(math.copysign(1, a) == math.copysign(1, b) and a == b
+               for got, want in zip(numbers.tolist(), read) for a, b in zip(got, want))
+
+
+def test_fixed_rows_at_ties_and_limits():
+    """Halves (exact in binary: round half even), values next to them, large and tiny ones."""
+    rows = [[0.0625, 0.125, 2.5, -0.0005, 1.0005, 0.49999999999],
+            [1e12, -1e12, 123456.78951, 5e-324, -2.675, 0.3],
+            [-0.0, 0.0, 1e-7, -1e-7, 999.9995, 9.9995]]
+    for places, least in (((3, 3, 3, 4, 4, 4), (1,) * 6), ((2, 2, 0, 3, 2, 1), (0, 1, 0, 3, 0, 1)), ((6,) * 6, (0,) * 6)):
+        expected = [tuple(fixed(v, d, m) for v, d, m in zip(row, places, least)) for row in rows]
+        texts, numbers = fixed_rows_read(rows, places, least)
+        assert texts == expected and fixed_rows(rows, places, least) == expected
+        assert numbers.tolist() == [[float(t) for t in row] for row in expected]
 
 
 def test_numbers_ignore_the_locale():
