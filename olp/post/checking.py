@@ -40,7 +40,7 @@ class CheckContext:
         self.seen: set = set()
         self._targets: dict[int, tuple] = {}
         self._numbers: dict[tuple[str, str], int | None] = {}
-        self._judged: set = set()  # (rule, name): numbering already judged (a verdict is said once)
+        self._judged: set = set()  # (id of the rule, name): numbering already judged (a verdict is said once)
 
     def add(self, severity, kind, message, index=None, once=None) -> None:
         if once is not None:
@@ -99,16 +99,17 @@ class CheckContext:
         """The move's tool (unless the bare flange) and the frames of its Cartesian points have
         numbers the language can select; each one that has not is an error, said once (so each
         name is judged once)."""
-        judged = self._judged
-        if ins.tool != FLANGE and (tool, ins.tool) not in judged:
-            judged.add((tool, ins.tool))
+        judged = self._judged  # keyed by the rule's id: a NumberRule's own hash is Python code
+        if ins.tool != FLANGE and (id(tool), ins.tool) not in judged:
+            judged.add((id(tool), ins.tool))
             number = self.number("tool", ins.tool)
             if not tool.allows(number):
                 self.add("error", "numbering", f"{self.where(i)}: {tool.says(ins.tool, number)}", i,
                          once=("tool", ins.tool))
         for target in self.targets(i):
-            if isinstance(target, CartesianTarget) and target.frame != WORLD and (frame, target.frame) not in judged:
-                judged.add((frame, target.frame))
+            if (isinstance(target, CartesianTarget) and target.frame != WORLD
+                    and (id(frame), target.frame) not in judged):
+                judged.add((id(frame), target.frame))
                 number = self.number("frame", target.frame)
                 if not frame.allows(number):
                     self.add("error", "numbering", f"{self.where(i)}: {frame.says(target.frame, number)}", i,
