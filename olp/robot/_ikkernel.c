@@ -1,12 +1,14 @@
 /* The compiled IK kernel of olp.robot (issue 15): the OPW closed form of ik_opw._solve_one for one
- * pose and for batches (ik_opw.solve_batch), and the rest of Robot.ik's closed-form path: the
- * duplicates of a wrist singularity dropped (Robot._same_solution), branch labels, every extra turn
- * within the limits (ik_opw.turns_of_each, from the tables of ik_opw.turn_axes) and the stable sort
- * nearest first (robot._nearest_first).
+ * pose and for batches (ik_opw.solve_batch), the UR-type closed form of ik_ur.solve for one pose,
+ * and the rest of Robot.ik's closed-form path: the duplicates of a wrist singularity dropped
+ * (Robot._same_solution), branch labels (for UR-type arms from an FK, see ur_arm_code), every extra
+ * turn within the limits (ik_opw.turns_of_each, from the tables of ik_opw.turn_axes) and the stable
+ * sort nearest first (robot._nearest_first).
  *
  * The Python code stays the reference (olp.robot.native decides which runs): the same operations
  * in the same order, so the same numbers up to the last bit of a libm call (math.hypot is CPython's
- * own; numpy's sin and cos may differ from libm's by an ulp). Build with -ffp-contract=off: a fused
+ * own). The batch alone trades libm's atan2 and hypot for fast_atan2 and sqrt(a^2 + b^2), within
+ * 2 ulp of them (libm's atan2 was most of its time). Build with -ffp-contract=off: a fused
  * multiply-add would change the last bits against the Python code.
  *
  * No numpy C API: matrices come in and joints go out through the buffer protocol (float64; a
