@@ -79,8 +79,7 @@ class KrlWriter(KrlStructure):
         self.prefixes = ("X", "F") if self.inline else ("",)
         self._reported: set = set()
         self._numbers: dict[tuple[str, str], int | None] = {}  # (kind, name) -> the cell's controller number
-        self._tool_nos: dict[str, int | None] = {}  # tool -> its TOOL_DATA number (0: the flange)
-        self._base_nos: dict[str, int | None] = {}  # frame -> its BASE_DATA number (0: the world)
+        self._selected_nos: dict[tuple[str, str], int | None] = {}  # ("tool" | "frame", name) -> TOOL/BASE_DATA number
         self._orientations: dict[tuple[bool, str], tuple[str, str]] = {}
 
     # -- files ------------------------------------------------------------------------------
@@ -387,38 +386,30 @@ class KrlWriter(KrlStructure):
         return self._numbers[key]
 
     def _tool_no(self, tool: str) -> int | None:
-        """TOOL_DATA number of `tool` (0: the flange); the first use of a tool without one says so
-        (inline style)."""
-        if tool in self._tool_nos:
-            return self._tool_nos[tool]
-        if tool == FLANGE:
-            number = 0
-        else:
-            number = self._number("tool", tool)
-            if number is None and self.inline:
-                self._once(("tool", tool), "warning", "inline_frame",
-                           f"tool {tool!r} has no controller number: its moves are written as plain statements "
-                           "with $TOOL as a frame (inline forms select tools by number)")
-        self._tool_nos[tool] = number
-        return number
+        return self._selected("tool", tool)
 
     def _base_no(self, item: TargetSolution) -> int | None:
         if item.pose is None:
             return self.current_base if self.current_base is not None else 0
-        frame = item.frame
-        if frame in self._base_nos:
-            number = self._base_nos[frame]
+        self.current_base = number = self._selected("frame", item.frame)
+        return number
+
+    def _selected(self, kind: str, name: str) -> int | None:
+        """The TOOL_DATA / BASE_DATA number of tool or frame `name` (0: the flange, the world), kept
+        per name; the first use of one without a number says so (inline style)."""
+        key = (kind, name)
+        if key in self._selected_nos:
+            return self._selected_nos[key]
+        if name == (FLANGE if kind == "tool" else WORLD):
+            number = 0
         else:
-            if frame == WORLD:
-                number = 0
-            else:
-                number = self._number("frame", frame)
-                if number is None and self.inline:
-                    self._once(("base", frame), "warning", "inline_frame",
-                               f"frame {frame!r} has no controller number: its moves are written as plain "
-                               "statements with $BASE as a frame (inline forms select bases by number)")
-            self._base_nos[frame] = number
-        self.current_base = number
+            number = self._number(kind, name)
+            if number is None and self.inline:
+                system, data = ("$TOOL", "tools") if kind == "tool" else ("$BASE", "bases")
+                self._once((kind if kind == "tool" else "base", name), "warning", "inline_frame",
+                           f"{kind} {name!r} has no controller number: its moves are written as plain statements "
+                           f"with {system} as a frame (inline forms select {data} by number)")
+        self._selected_nos[key] = number
         return number
 
     def _tool_lines(self, tool: str) -> list[str]:
