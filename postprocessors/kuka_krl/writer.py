@@ -80,6 +80,7 @@ class KrlWriter(KrlStructure):
         self._reported: set = set()
         self._numbers: dict[tuple[str, str], int | None] = {}  # (kind, name) -> the cell's controller number
         self._selected_nos: dict[tuple[str, str], int | None] = {}  # ("tool" | "frame", name) -> TOOL/BASE_DATA number
+        self._frame_texts: dict[tuple[str, str], tuple[str, tuple[str, ...]]] = {}  # see _frame_lines
         self._orientations: dict[tuple[bool, str], tuple[str, str]] = {}
 
     # -- files ------------------------------------------------------------------------------
@@ -413,23 +414,37 @@ class KrlWriter(KrlStructure):
         return number
 
     def _tool_lines(self, tool: str) -> list[str]:
-        if tool == FLANGE:
-            return self.state.need("tool", "$NULLFRAME", ["$TOOL = $NULLFRAME"])
-        number = self.cell.tool(tool).number
-        if number is None:
-            value = data.frame(self.cell.tool(tool).tcp)
-            return self.state.need("tool", value, [f"$TOOL = {value}"])
-        lines = [f"$TOOL = TOOL_DATA[{number}]"]
-        if self.settings["load_data"]:
-            lines.append(f"$LOAD = LOAD_DATA[{number}]")
-        return self.state.need("tool", f"TOOL_DATA[{number}]", lines)
+        value, lines = self._frame_lines("tool", tool)
+        return self.state.need("tool", value, list(lines))
 
     def _base_lines(self, frame: str) -> list[str]:
-        if frame == WORLD:
-            return self.state.need("base", "$NULLFRAME", ["$BASE = $NULLFRAME"])
-        number = self.cell.frame(frame).number
-        value = data.frame(self.cell.frame_pose(frame)) if number is None else f"BASE_DATA[{number}]"
-        return self.state.need("base", value, [f"$BASE = {value}"])
+        value, lines = self._frame_lines("base", frame)
+        return self.state.need("base", value, list(lines))
+
+    def _frame_lines(self, kind: str, name: str) -> tuple[str, tuple[str, ...]]:
+        """The value of $TOOL (kind "tool") or $BASE ("base") for tool or frame `name` and the lines
+        that set it, made once per name."""
+        key = (kind, name)
+        known = self._frame_texts.get(key)
+        if known is not None:
+            return known
+        if kind == "tool":
+            if name == FLANGE:
+                known = "$NULLFRAME", ("$TOOL = $NULLFRAME",)
+            elif (number := self.cell.tool(name).number) is None:
+                value = data.frame(self.cell.tool(name).tcp)
+                known = value, (f"$TOOL = {value}",)
+            else:
+                load = (f"$LOAD = LOAD_DATA[{number}]",) if self.settings["load_data"] else ()
+                known = f"TOOL_DATA[{number}]", (f"$TOOL = TOOL_DATA[{number}]", *load)
+        elif name == WORLD:
+            known = "$NULLFRAME", ("$BASE = $NULLFRAME",)
+        else:
+            number = self.cell.frame(name).number
+            value = data.frame(self.cell.frame_pose(name)) if number is None else f"BASE_DATA[{number}]"
+            known = value, (f"$BASE = {value}",)
+        self._frame_texts[key] = known
+        return known
 
     def _cp_setup(self, tool, frame, vel: str, ins, ori: str, zone_mm) -> list[str]:
         setup = self._tool_lines(tool) + self._base_lines(frame)
