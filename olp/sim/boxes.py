@@ -69,54 +69,76 @@ class PhaseBoxes:
         kinds.update({int(row): ("carried", centre.tolist(), float(radius[0]))
                       for row, centre, radius in zip(self.carried_rows, self.centres, self.radii)})
         self.kinds = kinds
-        self.fixed = {row: (tuple(lo), tuple(hi)) for row, (lo, hi) in
+        self.fixed = {row: (*lo, *hi) for row, (lo, hi) in
                       enumerate(zip(self.lo.tolist(), self.hi.tolist())) if row not in kinds}
+        # per pair, per row of a: its moving rows of b, and its fixed boxes of b as (lo..., hi...)
+        self.plans = []
+        for rows in self.pair_rows:
+            plan: dict = {}
+            for row_a, row_b in rows:
+                moving_b, fixed_b = plan.setdefault(row_a, ([], []))
+                if row_b in self.fixed:
+                    fixed_b.append(self.fixed[row_b])
+                else:
+                    moving_b.append(row_b)
+            self.plans.append([(row_a, *b) for row_a, b in plan.items()])
 
     def gaps_of(self, ks: np.ndarray) -> np.ndarray:
-        """The box gaps (m) of pairs `ks` where the world is now (`gaps()[ks]`)."""
+        """The box gaps (m) of pairs `ks` where the world is now (`gaps()[ks]`, the same numbers)."""
         if len(ks) > FEW:
             return self.gaps()[ks]
+        return np.array(self.few_gaps(ks.tolist()), dtype=float)
+
+    def few_gaps(self, ks: list[int]) -> list[float]:
+        """`gaps_of` of a few pairs `ks` (up to FEW) as a list, in plain Python."""
         world, fixed, kinds = self.world, self.fixed, self.kinds
         aabb, client = world.p.getAABB, world.client
         found: dict = {}
         rotation = None
 
-        def box(row: int):
+        def box(row: int) -> tuple:  # (lo x, y, z, hi x, y, z)
+            nonlocal rotation
             if row in fixed:
                 return fixed[row]
-            if row not in found:
-                kind = kinds[row]
-                if kind[0] == "link":
-                    found[row] = aabb(kind[1], kind[2], physicsClientId=client)
-                else:
-                    nonlocal rotation
-                    (px, py, pz), (x, y, z, w) = world._flange
-                    if rotation is None:
-                        rotation = (
-                            (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
-                            (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
-                            (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)))
-                    (cx, cy, cz), r = kind[1], kind[2]
-                    (r0, r1, r2) = rotation
-                    centre = (r0[0] * cx + r0[1] * cy + r0[2] * cz + px, r1[0] * cx + r1[1] * cy + r1[2] * cz + py,
-                              r2[0] * cx + r2[1] * cy + r2[2] * cz + pz)
-                    found[row] = ((centre[0] - r, centre[1] - r, centre[2] - r),
-                                  (centre[0] + r, centre[1] + r, centre[2] + r))
+            kind = kinds[row]
+            if kind[0] == "link":
+                lo, hi = aabb(kind[1], kind[2], physicsClientId=client)
+                found[row] = (*lo, *hi)
+                return found[row]
+            (px, py, pz), (x, y, z, w) = world._flange
+            if rotation is None:
+                rotation = (
+                    (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+                    (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+                    (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)))
+            (cx, cy, cz), r = kind[1], kind[2]
+            (r0, r1, r2) = rotation
+            x = r0[0] * cx + r0[1] * cy + r0[2] * cz + px
+            y = r1[0] * cx + r1[1] * cy + r1[2] * cz + py
+            z = r2[0] * cx + r2[1] * cy + r2[2] * cz + pz
+            found[row] = (x - r, y - r, z - r, x + r, y + r, z + r)
             return found[row]
 
         out = []
-        for k in ks.tolist():
+        for k in ks:
             least = None
-            for row_a, row_b in self.pair_rows[k]:
-                (ax, ay, az), (bx, by, bz) = box(row_a)
-                (cx, cy, cz), (dx, dy, dz) = box(row_b)
-                gx = max(cx - bx, ax - dx, 0.0)
-                gy = max(cy - by, ay - dy, 0.0)
-                gz = max(cz - bz, az - dz, 0.0)
-                squared = gx * gx + gy * gy + gz * gz
-                least = squared if least is None or squared < least else least
+            for row_a, moving_b, fixed_b in self.plans[k]:
+                ax, ay, az, bx, by, bz = found[row_a] if row_a in found else box(row_a)
+                for row_b in moving_b:
+                    fixed_b = [*fixed_b, found[row_b] if row_b in found else box(row_b)]
+                for cx, cy, cz, dx, dy, dz in fixed_b:  # max(c - b, a - d, 0) per axis, without calls
+                    gx, gy, gz = cx - bx, cy - by, cz - bz
+                    if ax - dx > gx:
+                        gx = ax - dx
+                    if ay - dy > gy:
+                        gy = ay - dy
+                    if az - dz > gz:
+                        gz = az - dz
+                    squared = (gx * gx if gx > 0.0 else 0.0) + (gy * gy if gy > 0.0 else 0.0) + (
+                        gz * gz if gz > 0.0 else 0.0)
+                    least = squared if least is None or squared < least else least
             out.append(least ** 0.5)
-        return np.array(out, dtype=float)
+        return out
 
     def gaps(self) -> np.ndarray:
         """Each pair's box gap (m) where the world is now."""

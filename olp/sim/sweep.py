@@ -31,7 +31,7 @@ import numpy as np
 
 from olp.robot.batch import moving_frames, segment_frames
 from olp.sim.bounds import arm_bounds, local_sphere, rigid_steps, turn_angles
-from olp.sim.boxes import PhaseBoxes
+from olp.sim.boxes import FEW, PhaseBoxes
 from olp.sim.deepest import deepest
 from olp.sim.path import JointPath
 from olp.sim.world import MARGIN, Pair, World
@@ -49,7 +49,11 @@ class SweepOptions:
     touch: float = 1e-4  # m: penetration up to this counts as touching, not as a collision
     reach: float = 0.1  # m: the farthest a pair is measured exactly (beyond: by bounding boxes)
     reach_concave: float = 0.04  # m: the same against triangle meshes (dearer with distance)
-    min_reach: float = 0.005  # m: the nearest a pair is measured to
+    min_reach: float = 0.005  # m: the nearest a pair is measured to, and how far beyond its last clearance
+    min_reach_concave: float = 0.001  # m: the same against triangle meshes, but at least this beyond the
+    # pair's margin (a lower bound within it would count as too near). A query there works out every
+    # piece within reach: a torch 3 mm off a weldment costs 1.8x as much measured to 8 mm as to 4 mm,
+    # and the longer reach buys no longer steps (due within 1 mm of motion)
     min_motion: float = 5e-5  # m: the least a pair is advanced by
     contact_step: float = 0.002  # m: a pair in contact is advanced by at least this
     near_step: float = 0.0005  # m: a pair nearer than the clearance is advanced by at most this
@@ -190,6 +194,9 @@ class _Sweeper:
         bound_keys = [self._bound_key(p) for p in pairs]
         self.cumulative = [self._pair_cumulative(p, key) for p, key in zip(pairs, bound_keys)]
         self.max_reach = [o.reach_concave if p.a.concave or p.b.concave else o.reach for p in pairs]
+        self.beyond = [o.min_reach_concave if p.a.concave or p.b.concave else o.min_reach for p in pairs]
+        self.min_reach = [min(max(beyond, margin + o.min_reach_concave), reach)
+                          for beyond, margin, reach in zip(self.beyond, self.margin, self.max_reach)]
         n = len(pairs)
         self.due = np.full(n, phase.t0)
         self.last = np.full(n, phase.t0)
@@ -303,6 +310,9 @@ class _Sweeper:
         farther apart than their reach stay clear: those go in one batch, without PyBullet."""
         if len(ks) == 0:
             return
+        if len(ks) <= FEW:  # the usual state: a few pairs due, in plain Python (the same arithmetic)
+            self._update_few(ks.tolist(), time, first)
+            return
         gaps = self.boxes.gaps_of(ks)
         fast = (self.status[ks] == CLEAR) & (gaps >= self.reach[ks]) & (gaps >= self.margin_array[ks])
         for k, gap in zip(ks[~fast].tolist(), gaps[~fast].tolist()):
@@ -315,6 +325,22 @@ class _Sweeper:
                 self.due[ks] = self._due_many(ks, time, budget)
             else:  # (numpy's overhead outweighs the loop)
                 self.due[ks] = self._dues(ks.tolist(), time, budget.tolist())
+
+    def _update_few(self, ks: list[int], time: float, first: bool) -> None:
+        """`_update_many` of a few pairs, where numpy's per-call cost would be most of the work."""
+        gaps = self.boxes.few_gaps(ks)
+        status, reach, margin, min_motion = self.status, self.reach, self.margin, self.o.min_motion
+        fast, budgets = [], []
+        for k, gap in zip(ks, gaps):
+            if status[k] == CLEAR and gap >= reach[k] and gap >= margin[k]:
+                fast.append(k)
+                budgets.append(max(gap - margin[k], min_motion))
+        for k, gap in zip(ks, gaps):
+            if not (fast and k in fast):
+                self._update(k, time, first, gap)
+        if fast:
+            self.last[fast] = time
+            self.due[fast] = self._dues(fast, time, budgets)
 
     def _update(self, k: int, time: float, first: bool, gap: float | None = None) -> None:
         distance, point = self._measure(k, gap)
@@ -365,7 +391,7 @@ class _Sweeper:
             return reach, None
         row = min(rows, key=_distance)
         distance = row[8] + 2 * MARGIN
-        self.reach[k] = min(max(distance + self.o.min_reach, self.o.min_reach), self.max_reach[k])
+        self.reach[k] = min(max(distance + self.beyond[k], self.min_reach[k]), self.max_reach[k])
         return distance, row[5]
 
     def _first_contact(self, k: int, clear: float, hit: float) -> float:
