@@ -17,7 +17,8 @@ def check_program(program, cell, options, robot) -> list[Issue]:
     ctx = CheckContext(program, cell, options, issues)
     ctx.robot_fits(robot, "TP", "positions (X Y Z W P R with CONFIG, or J1..J6)")
     ctx.each(_check)
-    moves = [ins for _, ins in program.moves()]
+    indexed = program.moves()
+    moves = [ins for _, ins in indexed]
     if any(ins.acceleration is not None for ins in moves):
         first = next(i for i, ins in program.moves() if ins.acceleration is not None)
         ctx.add("warning", "not_expressible", f"{ctx.where(first)}: accelerations are not written (TP's ACC option "
@@ -28,7 +29,7 @@ def check_program(program, cell, options, robot) -> list[Issue]:
         ctx.add("warning", "numbering", f"{ctx.where(first)}: moves with the bare flange are written with "
                 "UTOOL_NUM=0 (the faceplate): if the controller refuses tool 0, give the cell a tool with a zero "
                 "offset and a number", first, once="flange")
-    frames = sorted({t.frame for ins in moves for t in program.resolved_targets(ins)
+    frames = sorted({t.frame for i, _ in indexed for t in ctx.targets(i)  # resolved once, by the per-move checks
                      if isinstance(t, CartesianTarget) and t.frame != WORLD})
     if frames:
         ctx.add("info", "controller_data", "user frames are selected by number (UFRAME_NUM): enter their values "
