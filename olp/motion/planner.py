@@ -89,7 +89,7 @@ class _Planner:
         self.chain = []  # MovePaths waiting to be timed together
         self.pending = []  # (instruction index, move index it follows) for events inside a chain
         self.tools: dict[int, np.ndarray] = {}
-        self.solutions: dict[tuple[int, int], JointSolution] = {}  # (instruction, slot) -> joints there
+        self.slot_joints: dict[tuple[int, int], np.ndarray] = {}  # (instruction, slot) -> joints there
 
     # -- the instruction loop ------------------------------------------------------------------
 
@@ -154,9 +154,18 @@ class _Planner:
             self._flush()
 
     def _record(self, i: int, joints) -> None:
-        """The joint solution and configuration code taken at each target slot of move `i`."""
+        """The joint solution taken at each target slot of move `i` (their configuration codes, all
+        at once, in `_solutions`)."""
         for slot, q in enumerate(joints):
-            self.solutions[(i, slot)] = JointSolution.of(self.robot, q)
+            self.slot_joints[(i, slot)] = np.array(q, dtype=float)
+
+    def _solutions(self) -> dict[tuple[int, int], JointSolution]:
+        """Trajectory.solutions: the recorded joints with their codes (`Robot.branch_codes` of all
+        slots in one batch, the same as JointSolution.of one by one)."""
+        if not self.slot_joints:
+            return {}
+        codes = self.robot.branch_codes(np.array(list(self.slot_joints.values()))).tolist()
+        return {key: JointSolution(q, code) for (key, q), code in zip(self.slot_joints.items(), codes)}
 
     def _blend_possible(self, i: int) -> bool:
         """A zone blends when the next move follows without WAIT or WAIT FOR in between."""
@@ -248,7 +257,7 @@ class _Planner:
         return Trajectory(t, q, qd, np.vstack(qdds), tcp, owner, segments,
                           sorted(self.events, key=lambda e: (e.time, e.instruction)), warnings, velocity,
                           self.blends, tuple(robot.joint_names), self.resolver.base, robot.name,
-                          solutions=self.solutions)
+                          solutions=self._solutions())
 
     def _placed(self, warning: Issue) -> Issue:
         """The warning with the time and source line of its instruction filled in."""

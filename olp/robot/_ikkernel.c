@@ -3,7 +3,8 @@
  * and the rest of Robot.ik's closed-form path: the duplicates of a wrist singularity dropped
  * (Robot._same_solution), branch labels (for UR-type arms from an FK, see ur_arm_code), every extra
  * turn within the limits (ik_opw.turns_of_each, from the tables of ik_opw.turn_axes) and the stable
- * sort nearest first (robot._nearest_first).
+ * sort nearest first (robot._nearest_first). Beside IK: the batched walk down the chain of
+ * batch.joint_frames (chain_frames: joint origins, axes and flange poses of N joint vectors).
  *
  * The Python code stays the reference (olp.robot.native decides which runs): the same operations
  * in the same order, so the same numbers up to the last bit of a libm call (math.hypot is CPython's
@@ -1280,6 +1281,109 @@ done:
     return result;
 }
 
+/* -- batched forward kinematics (olp.robot.batch.joint_frames) ----------------------------------- */
+
+#define STEP 34 /* per joint: offset 3, axis in the frame before it 3, A0 9, A1 9, A2 9, prismatic 1 */
+
+/* The products of joint_frames as numpy computes them here (its matmul through OpenBLAS, whose
+ * kernels fuse multiply-adds): explicit fma() in the same order, so the compiled walk gives numpy's
+ * numbers to the last bit on such a machine (elsewhere within a few ulp; fma() is exact everywhere).
+ * out = a @ b, row-major 3x3: each element fma(a2, b2, fma(a1, b1, a0 * b0)). */
+static void mat3_mul(const double *a, const double *b, double *out)
+{
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            out[3 * r + c] = fma(a[3 * r + 2], b[6 + c], fma(a[3 * r + 1], b[3 + c], a[3 * r] * b[c]));
+}
+
+/* out = a @ v (numpy's (N, 3, 3) @ (3,)): fma(a2, v2, fma(a0, v0, a1 * v1)). */
+static void mat3_vec(const double *a, const double *v, double *out)
+{
+    for (int r = 0; r < 3; r++)
+        out[r] = fma(a[3 * r + 2], v[2], fma(a[3 * r], v[0], a[3 * r + 1] * v[1]));
+}
+
+/* chain_frames(steps, q, origins, axes, flange): batch._Prepared.packed (dof * STEP + 12: the steps,
+ * then the end rotation 9 and position 3), joints (N, dof), into origins (N, dof, 3), axes
+ * (N, dof, 3) and flange (N, 4, 4): joint_frames' walk down the chain, sample by sample. */
+static PyObject *chain_frames(PyObject *self, PyObject *args)
+{
+    PyObject *objs[5];
+    if (!PyArg_ParseTuple(args, "OOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4]))
+        return NULL;
+    Py_buffer views[5];
+    if (get_buffers(objs, views, 5, 3) < 0)
+        return NULL;
+    Py_buffer steps = views[0], joints = views[1], origins = views[2], axes = views[3], flange = views[4];
+    PyObject *result = NULL;
+    Py_ssize_t dof = (steps.len / (Py_ssize_t)sizeof(double) - 12) / STEP;
+    Py_ssize_t n = dof > 0 ? joints.len / (Py_ssize_t)(dof * sizeof(double)) : 0;
+    if (dof < 1 || strcmp(steps.format, "d") || strcmp(joints.format, "d") || strcmp(origins.format, "d") ||
+        strcmp(axes.format, "d") || strcmp(flange.format, "d") ||
+        steps.len != (dof * STEP + 12) * (Py_ssize_t)sizeof(double) ||
+        joints.len != n * dof * (Py_ssize_t)sizeof(double) ||
+        origins.len != n * dof * 3 * (Py_ssize_t)sizeof(double) ||
+        axes.len != n * dof * 3 * (Py_ssize_t)sizeof(double) || flange.len != n * 16 * (Py_ssize_t)sizeof(double)) {
+        PyErr_SetString(PyExc_ValueError, "chain_frames: float64 steps, (N,dof), (N,dof,3), (N,dof,3), (N,4,4) expected");
+        goto done;
+    }
+    const double *st = steps.buf, *qs = joints.buf;
+    const double *end_rot = st + dof * STEP, *end_pos = end_rot + 9;
+    double *org = origins.buf, *ax = axes.buf, *fl = flange.buf;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t s = 0; s < n; s++) {
+        const double *q = qs + s * dof;
+        double *o = org + s * dof * 3, *a = ax + s * dof * 3, *f = fl + 16 * s;
+        double rot[9], pos[3] = {0.0, 0.0, 0.0}, local[9], tmp[9], v[3];
+        for (Py_ssize_t i = 0; i < dof; i++) {
+            const double *step = st + i * STEP;
+            const double *offset = step, *axis = step + 3, *a0 = step + 6, *a1 = step + 15, *a2 = step + 24;
+            int prismatic = step[33] != 0.0;
+            if (prismatic) {
+                memcpy(local, a0, sizeof(local));
+            }
+            else {
+                double sn = sin(q[i]), cs = 1.0 - cos(q[i]);
+                for (int e = 0; e < 9; e++) /* (1, sin, 1 - cos) @ (A0, A1, A2), as mat3_mul sums */
+                    local[e] = fma(cs, a2[e], fma(sn, a1[e], a0[e]));
+            }
+            if (i == 0) {
+                for (int e = 0; e < 3; e++) {
+                    pos[e] = pos[e] + offset[e];
+                    a[e] = axis[e];
+                }
+                memcpy(rot, local, sizeof(rot));
+            }
+            else {
+                mat3_vec(rot, offset, v);
+                for (int e = 0; e < 3; e++)
+                    pos[e] = pos[e] + v[e];
+                mat3_vec(rot, axis, a + 3 * i);
+                mat3_mul(rot, local, tmp);
+                memcpy(rot, tmp, sizeof(rot));
+            }
+            memcpy(o + 3 * i, pos, sizeof(pos));
+            if (prismatic)
+                for (int e = 0; e < 3; e++)
+                    pos[e] = pos[e] + a[3 * i + e] * q[i];
+        }
+        mat3_mul(rot, end_rot, tmp);
+        mat3_vec(rot, end_pos, v);
+        for (int r = 0; r < 3; r++) {
+            f[4 * r] = tmp[3 * r], f[4 * r + 1] = tmp[3 * r + 1], f[4 * r + 2] = tmp[3 * r + 2];
+            f[4 * r + 3] = pos[r] + v[r];
+        }
+        f[12] = f[13] = f[14] = 0.0;
+        f[15] = 1.0;
+    }
+    Py_END_ALLOW_THREADS
+    result = Py_None;
+    Py_INCREF(result);
+done:
+    release_buffers(views, 5);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"kernel", (PyCFunction)(void (*)(void))make_kernel, METH_VARARGS | METH_KEYWORDS,
      "kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None): the "
@@ -1296,6 +1400,8 @@ static PyMethodDef methods[] = {
      "ur_base(kernel, matrix, hint): ik_ur.solve's joints with their shoulder and elbow bits (-1: unsure), or None."},
     {"turns", turns, METH_VARARGS,
      "turns(kernel, rows, codes, near, sort): turns_of_each and the nearest-first order, or None."},
+    {"chain_frames", chain_frames, METH_VARARGS,
+     "chain_frames(steps, q, origins, axes, flange): batch.joint_frames into origins, axes and flange."},
     {NULL, NULL, 0, NULL},
 };
 

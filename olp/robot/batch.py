@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from olp.robot import native
+
 
 class _Prepared:
     """The chain's constant parts folded for fast batches: joint i turns by
@@ -32,6 +34,11 @@ class _Prepared:
         self.stacked = [np.stack([a0, a1, a2]).reshape(3, 9) for _, _, _, a0, a1, a2 in self.steps]
         self.revolute = np.array([j.type != "prismatic" for j in chain.joints])
         self.all_revolute = bool(self.revolute.all())
+        # the same, flat for the compiled walk (native.kernel.chain_frames): per joint offset, axis,
+        # A0, A1, A2, prismatic; then the end rotation and position
+        self.packed = np.concatenate(
+            [np.concatenate([offset, axis, a0.ravel(), a1.ravel(), a2.ravel(), [float(prismatic)]])
+             for offset, axis, prismatic, a0, a1, a2 in self.steps] + [self.end_rot.ravel(), self.end_pos])
 
 
 _PREPARED: dict[int, _Prepared] = {}
@@ -48,6 +55,19 @@ def joint_frames(chain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
     """Joint origins (N, n, 3), joint axes (N, n, 3) in the base frame and flange poses (N, 4, 4)."""
     q = np.asarray(q, dtype=float)
     prep = _prepared(chain)
+    n_samples = q.shape[0]
+    kernel = native.kernel
+    if kernel is not None and q.ndim == 2 and q.shape[1] == chain.dof:  # the same walk, compiled
+        origins = np.empty((n_samples, chain.dof, 3))
+        axes = np.empty((n_samples, chain.dof, 3))
+        flange = np.empty((n_samples, 4, 4))
+        kernel.chain_frames(prep.packed, np.ascontiguousarray(q), origins, axes, flange)
+        return origins, axes, flange
+    return _joint_frames(prep, chain, q)
+
+
+def _joint_frames(prep: _Prepared, chain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """joint_frames in numpy: the reference of the compiled walk."""
     n_samples = q.shape[0]
     # every joint's own turn F_i R_i(q) for all samples at once: (1, sin, 1 - cos) @ (A0, A1, A2)
     coef = np.stack([np.ones_like(q), np.sin(q), 1.0 - np.cos(q)], axis=2)  # (N, n, 3)

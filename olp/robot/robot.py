@@ -11,7 +11,7 @@ import numpy as np
 
 from olp.geometry import Pose
 from olp.robot import choice, ik_numeric, ik_opw, ik_ur, native
-from olp.robot.batch import flange_jacobian, flange_poses
+from olp.robot.batch import flange_jacobian, flange_poses, joint_frames
 from olp.robot.configuration import Branch, ConfigFlags, encode_flags, wrist_flipped
 from olp.robot.kinematics import Chain, build_chain
 from olp.robot.model import ControllerData, UrdfModel
@@ -206,6 +206,26 @@ class Robot:
             side = np.cross(axis1 / np.linalg.norm(axis1), forward * (-1.0 if back else 1.0))
             up = float(np.cross(centre - shoulder, elbow - shoulder) @ side) < 0.0
         return Branch("back" if back else "front", "up" if up else "down", "flip" if wrist_flip else "noflip")
+
+    def branch_codes(self, q) -> np.ndarray:
+        """`branch(q).code` of every row of joints (N, dof), in one batch (int array (N,))."""
+        q = np.asarray(q, dtype=float).reshape(-1, self.dof)
+        origins, axes, flange = joint_frames(self.chain, q)
+        if self.opw is not None:
+            centre = flange[:, :3, :3] @ self.opw.wrist_in_flange + flange[:, :3, 3]
+        else:
+            centre = origins[:, 4] if self.dof >= 5 else flange[:, :3, 3]
+        axis1 = axes[0, 0] if len(q) else self.chain.fixed[0][:3, :3] @ self.chain.joints[0].axis
+        forward = axis_rotation_vec(axis1, q[:, 0], self._forward_at_zero)
+        back = np.einsum("ij,ij->i", forward, centre - origins[:, 0]) < 0.0
+        flip = wrist_flipped(self.to_controller_deg(q)[:, 4]) if self.dof >= 5 else np.zeros(len(q), bool)
+        if self.opw is not None:
+            up = ik_opw._wrap(-self.opw.s3 * q[:, 2] - self.opw.elbow_stretched) < 0.0
+        else:
+            shoulder, elbow = origins[:, 1], origins[:, 2]
+            side = np.cross(axis1 / np.linalg.norm(axis1), forward * np.where(back, -1.0, 1.0)[:, None])
+            up = np.einsum("ij,ij->i", np.cross(centre - shoulder, elbow - shoulder), side) < 0.0
+        return 4 * back + 2 * ~up + flip
 
     def config_flags(self, q) -> ConfigFlags:
         """Branch plus KUKA S/T and ABB cf1/cf4/cf6/cfx of a joint vector."""

@@ -1,0 +1,91 @@
+"""The compiled chain walk (native.kernel.chain_frames) and the batched branch code against their
+Python references: batch.joint_frames' numpy walk (within 1e-12) and Robot.branch sample by
+sample (the same codes), on every robot of the library and on a chain with prismatic joints."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from olp.robot import batch, native
+from olp.robot.kinematics import Chain
+from olp.robot.library import load_robot, robot_names
+from olp.robot.model import Joint
+
+COMPILED = native.kernel
+needs_kernel = pytest.mark.skipif(COMPILED is None, reason="the IK kernel is not built (or OLP_PURE_PYTHON=1)")
+NAMES = robot_names()
+
+
+@lru_cache(maxsize=None)
+def robot(name):
+    return load_robot(name)
+
+
+def _rotation(rng) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    return q * np.sign(np.diag(r))
+
+
+def mixed_chain(seed: int) -> Chain:
+    """A chain of revolute and prismatic joints (a prismatic first), random fixed frames and axes."""
+    rng = np.random.default_rng(seed)
+    joints, fixed = [], []
+    for i, kind in enumerate(["prismatic", "revolute", "revolute", "prismatic", "revolute"]):
+        axis = rng.normal(size=3)
+        frame = np.eye(4)
+        frame[:3, :3], frame[:3, 3] = _rotation(rng), rng.uniform(-0.5, 0.5, 3)
+        joints.append(Joint(f"j{i}", kind, f"l{i}", f"l{i + 1}", frame, axis / np.linalg.norm(axis)))
+        fixed.append(frame)
+    end = np.eye(4)
+    end[:3, :3], end[:3, 3] = _rotation(rng), rng.uniform(-0.2, 0.2, 3)
+    return Chain(tuple(joints), tuple(fixed), end, "l0", "tool0")
+
+
+def both(chain, q):
+    compiled = batch.joint_frames(chain, q)
+    python = batch._joint_frames(batch._prepared(chain), chain, np.asarray(q, dtype=float))
+    return compiled, python
+
+
+@needs_kernel
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_chain_frames_compiled_is_the_numpy_walk(data):
+    name = data.draw(st.sampled_from(NAMES + ["mixed"]))
+    chain = mixed_chain(data.draw(st.integers(0, 50))) if name == "mixed" else robot(name).chain
+    n = data.draw(st.integers(1, 30))
+    q = np.array(data.draw(st.lists(st.floats(-7.0, 7.0), min_size=n * chain.dof, max_size=n * chain.dof)))
+    q = q.reshape(n, chain.dof)
+    for got, want in zip(*both(chain, q)):
+        assert got.shape == want.shape
+        np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)
+
+
+@needs_kernel
+def test_chain_frames_of_odd_inputs():
+    chain = robot("abb_irb120").chain
+    empty = np.zeros((0, 6))
+    for got, want in zip(*both(chain, empty)):
+        assert got.shape == want.shape
+    strided = np.random.default_rng(3).uniform(-3, 3, (20, 12))[:, ::2]  # not C-contiguous
+    for got, want in zip(*both(chain, strided)):
+        np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)
+    with pytest.raises(ValueError):
+        COMPILED.chain_frames(batch._prepared(chain).packed, np.zeros((2, 6)), np.empty((2, 5, 3)),
+                              np.empty((2, 6, 3)), np.empty((2, 4, 4)))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_branch_codes_are_robot_branch_one_by_one(data):
+    arm = robot(data.draw(st.sampled_from(NAMES)))
+    seed = data.draw(st.integers(0, 10_000))
+    q = np.random.default_rng(seed).uniform(arm.lower, arm.upper, (25, arm.dof))
+    codes = arm.branch_codes(q)
+    assert codes.tolist() == [arm.branch(row).code for row in q]
+    assert arm.branch_codes(np.zeros((0, arm.dof))).tolist() == []
