@@ -1288,20 +1288,78 @@ done:
 /* The products of joint_frames as numpy computes them here (its matmul through OpenBLAS, whose
  * kernels fuse multiply-adds): explicit fma() in the same order, so the compiled walk gives numpy's
  * numbers to the last bit on such a machine (elsewhere within a few ulp; fma() is exact everywhere).
- * out = a @ b, row-major 3x3: each element fma(a2, b2, fma(a1, b1, a0 * b0)). */
-static void mat3_mul(const double *a, const double *b, double *out)
-{
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++)
-            out[3 * r + c] = fma(a[3 * r + 2], b[6 + c], fma(a[3 * r + 1], b[3 + c], a[3 * r] * b[c]));
-}
+ * a @ b, row-major 3x3: each element fma(a2, b2, fma(a1, b1, a0 * b0)); a @ v (numpy's
+ * (N, 3, 3) @ (3,)): fma(a2, v2, fma(a0, v0, a1 * v1)). The walk is written once (WALK) and built
+ * twice: plain (fma() from libm) and, on x86 with GCC or Clang, for CPUs with FMA instructions
+ * (the same exact operation, inline; chosen at run time, so the build flags stay portable). */
+#define MAT3_MUL(a, b, out)                                                                          \
+    for (int r_ = 0; r_ < 3; r_++)                                                                   \
+        for (int c_ = 0; c_ < 3; c_++)                                                               \
+            (out)[3 * r_ + c_] = fma((a)[3 * r_ + 2], (b)[6 + c_],                                   \
+                                     fma((a)[3 * r_ + 1], (b)[3 + c_], (a)[3 * r_] * (b)[c_]));
+#define MAT3_VEC(a, v, out)                                                                          \
+    for (int r_ = 0; r_ < 3; r_++)                                                                   \
+        (out)[r_] = fma((a)[3 * r_ + 2], (v)[2], fma((a)[3 * r_], (v)[0], (a)[3 * r_ + 1] * (v)[1]));
 
-/* out = a @ v (numpy's (N, 3, 3) @ (3,)): fma(a2, v2, fma(a0, v0, a1 * v1)). */
-static void mat3_vec(const double *a, const double *v, double *out)
-{
-    for (int r = 0; r < 3; r++)
-        out[r] = fma(a[3 * r + 2], v[2], fma(a[3 * r], v[0], a[3 * r + 1] * v[1]));
-}
+/* the walk down the chain of joint_frames for n samples (STEP values per joint, see above) */
+#define WALK(name, attribute)                                                                        \
+    attribute static void name(const double *st, Py_ssize_t dof, Py_ssize_t n, const double *qs,     \
+                               double *org, double *ax, double *fl)                                  \
+    {                                                                                                \
+        const double *end_rot = st + dof * STEP, *end_pos = end_rot + 9;                             \
+        for (Py_ssize_t s = 0; s < n; s++) {                                                         \
+            const double *q = qs + s * dof;                                                          \
+            double *o = org + s * dof * 3, *a = ax + s * dof * 3, *f = fl + 16 * s;                  \
+            double rot[9], pos[3] = {0.0, 0.0, 0.0}, local[9], tmp[9], v[3];                         \
+            for (Py_ssize_t i = 0; i < dof; i++) {                                                   \
+                const double *step = st + i * STEP;                                                  \
+                const double *offset = step, *axis = step + 3, *a0 = step + 6, *a1 = step + 15;      \
+                const double *a2 = step + 24;                                                        \
+                int prismatic = step[33] != 0.0;                                                     \
+                if (prismatic) {                                                                     \
+                    memcpy(local, a0, sizeof(local));                                                \
+                }                                                                                    \
+                else { /* (1, sin, 1 - cos) @ (A0, A1, A2), summed as MAT3_MUL */                   \
+                    double sn = sin(q[i]), cs = 1.0 - cos(q[i]);                                     \
+                    for (int e = 0; e < 9; e++)                                                      \
+                        local[e] = fma(cs, a2[e], fma(sn, a1[e], a0[e]));                            \
+                }                                                                                    \
+                if (i == 0) {                                                                        \
+                    for (int e = 0; e < 3; e++) {                                                    \
+                        pos[e] = pos[e] + offset[e];                                                 \
+                        a[e] = axis[e];                                                              \
+                    }                                                                                \
+                    memcpy(rot, local, sizeof(rot));                                                 \
+                }                                                                                    \
+                else {                                                                               \
+                    MAT3_VEC(rot, offset, v)                                                         \
+                    for (int e = 0; e < 3; e++)                                                      \
+                        pos[e] = pos[e] + v[e];                                                      \
+                    MAT3_VEC(rot, axis, (a + 3 * i))                                                 \
+                    MAT3_MUL(rot, local, tmp)                                                        \
+                    memcpy(rot, tmp, sizeof(rot));                                                   \
+                }                                                                                    \
+                memcpy(o + 3 * i, pos, sizeof(pos));                                                 \
+                if (prismatic)                                                                       \
+                    for (int e = 0; e < 3; e++)                                                      \
+                        pos[e] = pos[e] + a[3 * i + e] * q[i];                                       \
+            }                                                                                        \
+            MAT3_MUL(rot, end_rot, tmp)                                                              \
+            MAT3_VEC(rot, end_pos, v)                                                                \
+            for (int r = 0; r < 3; r++) {                                                            \
+                f[4 * r] = tmp[3 * r], f[4 * r + 1] = tmp[3 * r + 1], f[4 * r + 2] = tmp[3 * r + 2]; \
+                f[4 * r + 3] = pos[r] + v[r];                                                        \
+            }                                                                                        \
+            f[12] = f[13] = f[14] = 0.0;                                                             \
+            f[15] = 1.0;                                                                             \
+        }                                                                                            \
+    }
+
+WALK(walk_plain, )
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+#define WALK_FMA 1
+WALK(walk_fma, __attribute__((target("fma"))))
+#endif
 
 /* chain_frames(steps, q, origins, axes, flange): batch._Prepared.packed (dof * STEP + 12: the steps,
  * then the end rotation 9 and position 3), joints (N, dof), into origins (N, dof, 3), axes
@@ -1327,55 +1385,13 @@ static PyObject *chain_frames(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "chain_frames: float64 steps, (N,dof), (N,dof,3), (N,dof,3), (N,4,4) expected");
         goto done;
     }
-    const double *st = steps.buf, *qs = joints.buf;
-    const double *end_rot = st + dof * STEP, *end_pos = end_rot + 9;
-    double *org = origins.buf, *ax = axes.buf, *fl = flange.buf;
     Py_BEGIN_ALLOW_THREADS
-    for (Py_ssize_t s = 0; s < n; s++) {
-        const double *q = qs + s * dof;
-        double *o = org + s * dof * 3, *a = ax + s * dof * 3, *f = fl + 16 * s;
-        double rot[9], pos[3] = {0.0, 0.0, 0.0}, local[9], tmp[9], v[3];
-        for (Py_ssize_t i = 0; i < dof; i++) {
-            const double *step = st + i * STEP;
-            const double *offset = step, *axis = step + 3, *a0 = step + 6, *a1 = step + 15, *a2 = step + 24;
-            int prismatic = step[33] != 0.0;
-            if (prismatic) {
-                memcpy(local, a0, sizeof(local));
-            }
-            else {
-                double sn = sin(q[i]), cs = 1.0 - cos(q[i]);
-                for (int e = 0; e < 9; e++) /* (1, sin, 1 - cos) @ (A0, A1, A2), as mat3_mul sums */
-                    local[e] = fma(cs, a2[e], fma(sn, a1[e], a0[e]));
-            }
-            if (i == 0) {
-                for (int e = 0; e < 3; e++) {
-                    pos[e] = pos[e] + offset[e];
-                    a[e] = axis[e];
-                }
-                memcpy(rot, local, sizeof(rot));
-            }
-            else {
-                mat3_vec(rot, offset, v);
-                for (int e = 0; e < 3; e++)
-                    pos[e] = pos[e] + v[e];
-                mat3_vec(rot, axis, a + 3 * i);
-                mat3_mul(rot, local, tmp);
-                memcpy(rot, tmp, sizeof(rot));
-            }
-            memcpy(o + 3 * i, pos, sizeof(pos));
-            if (prismatic)
-                for (int e = 0; e < 3; e++)
-                    pos[e] = pos[e] + a[3 * i + e] * q[i];
-        }
-        mat3_mul(rot, end_rot, tmp);
-        mat3_vec(rot, end_pos, v);
-        for (int r = 0; r < 3; r++) {
-            f[4 * r] = tmp[3 * r], f[4 * r + 1] = tmp[3 * r + 1], f[4 * r + 2] = tmp[3 * r + 2];
-            f[4 * r + 3] = pos[r] + v[r];
-        }
-        f[12] = f[13] = f[14] = 0.0;
-        f[15] = 1.0;
-    }
+#ifdef WALK_FMA
+    if (__builtin_cpu_supports("fma"))
+        walk_fma(steps.buf, dof, n, joints.buf, origins.buf, axes.buf, flange.buf);
+    else
+#endif
+        walk_plain(steps.buf, dof, n, joints.buf, origins.buf, axes.buf, flange.buf);
     Py_END_ALLOW_THREADS
     result = Py_None;
     Py_INCREF(result);
