@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
+from operator import itemgetter
 
 import numpy as np
 
@@ -184,19 +185,19 @@ class _Sweeper:
         if self.progress is not None:  # the pairs without process zones may take a moment, once per World
             self.progress(phase.t0)
         self.pairs = pairs
-        self.margin = [-o.rest_depth if r else o.clearance for r in rest]
-        self.contact = [-o.rest_depth if r else -o.touch for r in rest]
         times, last = self.times, len(self.times) - 1
         self.t0 = phase.t0
         self.i0 = max(min(bisect_right(times, phase.t0), last) - 1, 0)  # the samples _set uses
         self.i1 = max(min(bisect_right(times, phase.t1), last), self.i0 + 1)
-        self._cumulative, self._arrays = {}, {}
-        bound_keys = [self._bound_key(p) for p in pairs]
-        self.cumulative = [self._pair_cumulative(p, key) for p, key in zip(pairs, bound_keys)]
-        self.max_reach = [o.reach_concave if p.a.concave or p.b.concave else o.reach for p in pairs]
-        self.beyond = [o.min_reach_concave if p.a.concave or p.b.concave else o.min_reach for p in pairs]
-        self.min_reach = [min(max(beyond, margin + o.min_reach_concave), reach)
-                          for beyond, margin, reach in zip(self.beyond, self.margin, self.max_reach)]
+        # what the phase's pairs and the path give (margins, bounds and their stacked matrix, reaches,
+        # the pairs' keys), kept with the path's derived quantities (`_derived`): a warm check reads them
+        key = ("setup", phase.t0, phase.t1, o, tuple(sorted(world.gripped.items())),
+               tuple(sorted(world.part_poses.items())))
+        kept = self.derived["setups"].get(key)
+        if kept is None or kept[0] is not pairs:
+            kept = self.derived["setups"][key] = (pairs, self._setup(pairs, rest))
+        (self.margin, self.contact, self.cumulative, self._cumulative, self._arrays, self.max_reach, self.beyond,
+         self.min_reach, keys, self.row, self.matrix, self.spacing, self.flat, self.margin_array) = kept[1]
         n = len(pairs)
         self.due = np.full(n, phase.t0)
         self.last = np.full(n, phase.t0)
@@ -205,11 +206,9 @@ class _Sweeper:
         if self.progress is not None:
             self.progress(phase.t0)
         self.boxes = self._phase_boxes(pairs)
-        self._stack_cumulative()
         if self.progress is not None:
             self.progress(phase.t0)
         fresh = []
-        keys = [(_ids(p), self.margin[k], self.contact[k], bound_keys[k]) for k, p in enumerate(pairs)]
         self.left = np.full(n, np.nan)  # budget (m) left at the phase's last sample, if due later
         kept, states = [], []
         for k, key in enumerate(keys):  # a pair that goes on unchanged keeps its state
@@ -261,6 +260,22 @@ class _Sweeper:
         due, last, status, reach, left = (a.tolist() for a in (self.due, self.last, self.status, self.reach, self.left))
         self._carried = {key: (due[k], last[k], status[k], self.open[k], reach[k], left[k])
                          for k, key in enumerate(keys)}
+
+    def _setup(self, pairs: list[Pair], rest: list[bool]) -> tuple:
+        """What the phase's pairs need from the path and the options (`_phase` unpacks it)."""
+        o = self.o
+        self.margin = [-o.rest_depth if r else o.clearance for r in rest]
+        self.contact = [-o.rest_depth if r else -o.touch for r in rest]
+        self._cumulative, self._arrays = {}, {}
+        bound_keys = [self._bound_key(p) for p in pairs]
+        self.cumulative = [self._pair_cumulative(p, key) for p, key in zip(pairs, bound_keys)]
+        max_reach = [o.reach_concave if p.a.concave or p.b.concave else o.reach for p in pairs]
+        beyond = [o.min_reach_concave if p.a.concave or p.b.concave else o.min_reach for p in pairs]
+        min_reach = [min(max(b, m + o.min_reach_concave), r) for b, m, r in zip(beyond, self.margin, max_reach)]
+        self._stack_cumulative()
+        keys = [(_ids(p), self.margin[k], self.contact[k], bound_keys[k]) for k, p in enumerate(pairs)]
+        return (self.margin, self.contact, self.cumulative, self._cumulative, self._arrays, max_reach, beyond,
+                min_reach, keys, self.row, self.matrix, self.spacing, self.flat, self.margin_array)
 
     def _pairs_of(self, phase: Phase) -> tuple[list[Pair], list[bool]]:
         """The pairs to measure in `phase` and whether each may rest on the other; kept on the
@@ -389,7 +404,7 @@ class _Sweeper:
         if not rows:
             self.reach[k] = min(2.0 * reach, self.max_reach[k])
             return reach, None
-        row = min(rows, key=_distance)
+        row = min(rows, key=_distance)  # (a C key: a row's distance, at index 8)
         distance = row[8] + 2 * MARGIN
         self.reach[k] = min(max(distance + self.beyond[k], self.min_reach[k]), self.max_reach[k])
         return distance, row[5]
@@ -633,7 +648,7 @@ def _derived(world: World, path: JointPath) -> dict:
     key = path.digest()
     kept = world.memo.get(PATH_MEMO)
     if kept is None or kept[0] != key:
-        kept = world.memo[PATH_MEMO] = (key, {"whole": {}, "turns": {}, "phases": {}})
+        kept = world.memo[PATH_MEMO] = (key, {"whole": {}, "turns": {}, "phases": {}, "setups": {}})
     return kept[1]
 
 
@@ -643,8 +658,7 @@ def _ids(pair: Pair) -> tuple:
     return (a.uid, a.index, a.segment, b.uid, b.index, b.segment)
 
 
-def _distance(row) -> float:
-    return row[8]
+_distance = itemgetter(8)  # a PyBullet closest-point row's distance
 
 
 def _merged(episodes: list[Episode]) -> list[Episode]:
