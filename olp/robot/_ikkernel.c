@@ -611,9 +611,12 @@ static PyObject *solutions_list(int n, const int *index, double (*q)[DOF], const
     return out;
 }
 
-/* opw_solve_batch(kernel, matrices, hints, out, ok): matrices (N, 4, 4), hints (N,) wrapped,
- * out (N, 8, 6) float64 and ok (N, 8) bool written; unreachable branches NaN and False. */
-static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
+static int ur_solve_one(const double *c, const double *m, double q6_hint, int *index_out, double (*q_out)[DOF]);
+
+/* opw_solve_batch (ur = 0) and ur_solve_batch (ur = 1): (kernel, matrices, hints, out, ok):
+ * matrices (N, 4, 4), hints (N,) (OPW: wrapped), out (N, 8, 6) float64 and ok (N, 8) bool
+ * written; unreachable branches NaN and False. */
+static PyObject *batch_call(PyObject *args, int ur)
 {
     PyObject *capsule, *objs[4];
     if (!PyArg_ParseTuple(args, "OOOOO", &capsule, &objs[0], &objs[1], &objs[2], &objs[3]))
@@ -621,6 +624,10 @@ static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
     Kernel *k = get_kernel(capsule);
     if (k == NULL)
         return NULL;
+    if (ur && !k->has_ur) {
+        PyErr_SetString(PyExc_ValueError, "the kernel has no UR constants");
+        return NULL;
+    }
     Py_buffer views[4];
     if (get_buffers(objs, views, 4, 2) < 0)
         return NULL;
@@ -630,7 +637,7 @@ static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
     if (strcmp(mats.format, "d") || strcmp(hints.format, "d") || strcmp(out.format, "d") ||
         mats.len != n * 16 * (Py_ssize_t)sizeof(double) || hints.len != n * (Py_ssize_t)sizeof(double) ||
         out.len != n * 48 * (Py_ssize_t)sizeof(double) || ok.len != n * 8 || ok.itemsize != 1) {
-        PyErr_SetString(PyExc_ValueError, "opw_solve_batch: float64 (N,4,4), (N,), (N,8,6) and bool (N,8) expected");
+        PyErr_SetString(PyExc_ValueError, "solve_batch: float64 (N,4,4), (N,), (N,8,6) and bool (N,8) expected");
         goto done;
     }
     const double *m = mats.buf, *h = hints.buf;
@@ -640,7 +647,8 @@ static PyObject *opw_solve_batch(PyObject *self, PyObject *args)
     double sol[8][DOF];
     int index[8];
     for (Py_ssize_t i = 0; i < n; i++) {
-        int found = opw_solve_one(k->c, m + 16 * i, h[i], 1, index, sol);
+        int found = ur ? ur_solve_one(k->ur, m + 16 * i, h[i], index, sol)
+                       : opw_solve_one(k->c, m + 16 * i, h[i], 1, index, sol);
         double *dest = q + 48 * i;
         unsigned char *flags = valid + 8 * i;
         for (int b = 0; b < 48; b++)
@@ -658,6 +666,8 @@ done:
     release_buffers(views, 4);
     return result;
 }
+
+static PyObject *opw_solve_batch(PyObject *self, PyObject *args) { return batch_call(args, 0); }
 
 /* -- the UR closed form (ik_ur.solve) -------------------------------------------------------------- */
 
@@ -895,6 +905,10 @@ static PyObject *opw_solve(PyObject *self, PyObject *args) { return solve_call(a
 
 /* ur_solve(kernel, matrix, hint) -> [(branch index, q)] as ik_ur.solve */
 static PyObject *ur_solve(PyObject *self, PyObject *args) { return solve_call(args, UR_SOLVE); }
+
+/* ur_solve_batch(kernel, matrices, hints, out, ok): ik_ur.solve_batch into out and ok, pose by pose
+ * with ik_ur.solve's operations (within a few ulp of the numpy batch, whose products differ) */
+static PyObject *ur_solve_batch(PyObject *self, PyObject *args) { return batch_call(args, 1); }
 
 /* ur_base(kernel, matrix, hint) -> [(q, shoulder and elbow bits or -1)] for each solution of
  * ik_ur.solve (-1: Robot.branch decides) */
@@ -1416,6 +1430,8 @@ static PyMethodDef methods[] = {
      "ur_base(kernel, matrix, hint): ik_ur.solve's joints with their shoulder and elbow bits (-1: unsure), or None."},
     {"turns", turns, METH_VARARGS,
      "turns(kernel, rows, codes, near, sort): turns_of_each and the nearest-first order, or None."},
+    {"ur_solve_batch", ur_solve_batch, METH_VARARGS,
+     "ur_solve_batch(kernel, matrices, hints, out, ok): ik_ur.solve_batch into out and ok."},
     {"chain_frames", chain_frames, METH_VARARGS,
      "chain_frames(steps, q, origins, axes, flange): batch.joint_frames into origins, axes and flange."},
     {NULL, NULL, 0, NULL},

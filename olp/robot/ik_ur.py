@@ -173,6 +173,12 @@ def solve_batch(geo: UrGeometry, matrices: np.ndarray, q6_hint=None) -> tuple[np
     """
     mats = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)
     n = len(mats)
+    kernel = native.kernel
+    if kernel is not None:  # pose by pose with `solve`'s operations, compiled (within a few ulp)
+        hint = np.zeros(n) if q6_hint is None else np.broadcast_to(np.asarray(q6_hint, float), (n,))
+        out, ok = np.empty((n, 8, 6)), np.empty((n, 8), dtype=bool)
+        kernel.ur_solve_batch(geo.native, np.ascontiguousarray(mats), np.ascontiguousarray(hint), out, ok)
+        return out, ok
     hint = np.zeros(n) if q6_hint is None else _wrap(np.broadcast_to(np.asarray(q6_hint, float), (n,)))
     o, a, y = geo.o, geo.a, geo.y
     x1 = np.cross(a[0], y)  # with y, spans the plane normal to axis 1

@@ -89,3 +89,29 @@ def test_branch_codes_are_robot_branch_one_by_one(data):
     codes = arm.branch_codes(q)
     assert codes.tolist() == [arm.branch(row).code for row in q]
     assert arm.branch_codes(np.zeros((0, arm.dof))).tolist() == []
+
+
+@needs_kernel
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), hint=st.floats(-7.0, 7.0))
+def test_ur_batch_compiled_is_the_numpy_batch(seed, hint):
+    """Pose by pose with ik_ur.solve's operations: the numpy batch's joints within 1e-9 (angles
+    compared around the circle), the same branches reachable; at the wrist singularity q6 the hint."""
+    from olp.robot import ik_ur
+
+    arm = robot("ur5e")
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(arm.lower, arm.upper, (40, arm.dof))
+    q[:5, 4] = 0.0  # wrist singular: axes 4 and 6 aligned
+    poses = arm.fk_batch(q)
+    poses[-1, :3, 3] += 10.0  # out of reach
+    got, got_ok = ik_ur.solve_batch(arm.ur, poses, hint)
+    native.kernel = None
+    try:
+        want, want_ok = ik_ur.solve_batch(arm.ur, poses, hint)
+    finally:
+        native.kernel = COMPILED
+    assert (got_ok == want_ok).all() and not got_ok[-1].any()
+    assert (np.isnan(got) == ~got_ok[:, :, None]).all()
+    diff = np.remainder(got[got_ok] - want[want_ok] + np.pi, 2 * np.pi) - np.pi
+    assert np.abs(diff).max() < 1e-9
