@@ -278,6 +278,8 @@ def matrix_to_quat(R) -> np.ndarray:
     factor.
     """
     R = _as_matrices(R)
+    if R.shape == (3, 3):  # one matrix: the chosen candidate alone, the same operations in floats
+        return quat_canonical(quat_normalize(np.array(_quat_candidate(*R.ravel().tolist()))))
     (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = np.moveaxis(R, (-2, -1), (0, 1))
     tr = r11 + r22 + r33
     candidates = np.stack(
@@ -293,6 +295,20 @@ def matrix_to_quat(R) -> np.ndarray:
     best = np.argmax(np.stack([tr, r11, r22, r33], -1), axis=-1)
     q = np.take_along_axis(candidates, best[..., None, None], axis=-2)[..., 0, :]
     return quat_canonical(quat_normalize(q))
+
+
+def _quat_candidate(r11, r12, r13, r21, r22, r23, r31, r32, r33) -> list[float]:
+    """matrix_to_quat's candidate for one matrix (before normalising): the one np.argmax picks
+    (the first of the largest of tr, r11, r22, r33)."""
+    tr = r11 + r22 + r33
+    best = max(range(4), key=(tr, r11, r22, r33).__getitem__)  # max keeps the first of equals
+    if best == 0:
+        return [1 + tr, r32 - r23, r13 - r31, r21 - r12]
+    if best == 1:
+        return [r32 - r23, 1 + 2 * r11 - tr, r12 + r21, r13 + r31]
+    if best == 2:
+        return [r13 - r31, r12 + r21, 1 + 2 * r22 - tr, r23 + r32]
+    return [r21 - r12, r13 + r31, r23 + r32, 1 + 2 * r33 - tr]
 
 
 def quat_angle(q1, q2):

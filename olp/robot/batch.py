@@ -34,6 +34,7 @@ class _Prepared:
         self.stacked = [np.stack([a0, a1, a2]).reshape(3, 9) for _, _, _, a0, a1, a2 in self.steps]
         self.revolute = np.array([j.type != "prismatic" for j in chain.joints])
         self.all_revolute = bool(self.revolute.all())
+        self.wrist = _wrist_terms(chain) if chain.dof >= 6 else None
         # the same, flat for the compiled walk (native.kernel.chain_frames): per joint offset, axis,
         # A0, A1, A2, prismatic; then the end rotation and position
         self.packed = np.concatenate(
@@ -165,13 +166,19 @@ def wrist_angle(robot, q: np.ndarray) -> np.ndarray:
     chain = robot.chain
     if chain.dof < 6:
         return np.full(len(q), np.inf)
+    cos_part, sin_part, rest = _prepared(chain).wrist
+    c, s = np.cos(q[:, 4]), np.sin(q[:, 4])
+    dot = cos_part * c + sin_part * s + rest * (1 - c)
+    return np.arccos(np.clip(np.abs(dot), 0.0, 1.0))
+
+
+def _wrist_terms(chain) -> tuple[float, float, float]:
+    """wrist_angle's constants: a4 . a6 = A cos q5 + B sin q5 + C (1 - cos q5)."""
     e4 = chain.joints[3].axis @ chain.fixed[4][:3, :3]  # row vector e4^T F5
     b = chain.fixed[5][:3, :3] @ chain.joints[5].axis
     k = chain.joints[4].axis
-    c, s = np.cos(q[:, 4]), np.sin(q[:, 4])
     # Rodrigues: R5 b = b c + (k x b) s + k (k . b)(1 - c)
-    dot = (e4 @ b) * c + (e4 @ np.cross(k, b)) * s + (e4 @ k) * (k @ b) * (1 - c)
-    return np.arccos(np.clip(np.abs(dot), 0.0, 1.0))
+    return e4 @ b, e4 @ np.cross(k, b), (e4 @ k) * (k @ b)
 
 
 def singularity_measures(robot, q: np.ndarray) -> dict[str, np.ndarray]:
