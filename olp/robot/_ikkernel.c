@@ -1302,18 +1302,19 @@ done:
 /* The products of joint_frames as numpy computes them here (its matmul through OpenBLAS, whose
  * kernels fuse multiply-adds): explicit fma() in the same order, so the compiled walk gives numpy's
  * numbers to the last bit on such a machine (elsewhere within a few ulp; fma() is exact everywhere).
- * a @ b, row-major 3x3: each element fma(a2, b2, fma(a1, b1, a0 * b0)); a @ v (numpy's
- * (N, 3, 3) @ (3,)): fma(a2, v2, fma(a0, v0, a1 * v1)). The walk is written once (WALK) and built
+ * a @ b, row-major 3x3: each element fma(a2, b2, fma(a1, b1, fma(a0, b0, 0.0))); a @ v (numpy's
+ * (N, 3, 3) @ (3,)): fma(a2, v2, fma(a0, v0, fma(a1, v1, 0.0))) (the sums start from +0, which
+ * decides the sign of a zero). The walk is written once (WALK) and built
  * twice: plain (fma() from libm) and, on x86 with GCC or Clang, for CPUs with FMA instructions
  * (the same exact operation, inline; chosen at run time, so the build flags stay portable). */
 #define MAT3_MUL(a, b, out)                                                                          \
     for (int r_ = 0; r_ < 3; r_++)                                                                   \
         for (int c_ = 0; c_ < 3; c_++)                                                               \
             (out)[3 * r_ + c_] = fma((a)[3 * r_ + 2], (b)[6 + c_],                                   \
-                                     fma((a)[3 * r_ + 1], (b)[3 + c_], (a)[3 * r_] * (b)[c_]));
+                                     fma((a)[3 * r_ + 1], (b)[3 + c_], fma((a)[3 * r_], (b)[c_], 0.0)));
 #define MAT3_VEC(a, v, out)                                                                          \
     for (int r_ = 0; r_ < 3; r_++)                                                                   \
-        (out)[r_] = fma((a)[3 * r_ + 2], (v)[2], fma((a)[3 * r_], (v)[0], (a)[3 * r_ + 1] * (v)[1]));
+        (out)[r_] = fma((a)[3 * r_ + 2], (v)[2], fma((a)[3 * r_], (v)[0], fma((a)[3 * r_ + 1], (v)[1], 0.0)));
 
 /* the walk down the chain of joint_frames for n samples (STEP values per joint, see above) */
 #define WALK(name, attribute)                                                                        \
@@ -1336,7 +1337,7 @@ done:
                 else { /* (1, sin, 1 - cos) @ (A0, A1, A2), summed as MAT3_MUL */                   \
                     double sn = sin(q[i]), cs = 1.0 - cos(q[i]);                                     \
                     for (int e = 0; e < 9; e++)                                                      \
-                        local[e] = fma(cs, a2[e], fma(sn, a1[e], a0[e]));                            \
+                        local[e] = fma(cs, a2[e], fma(sn, a1[e], a0[e] + 0.0));                      \
                 }                                                                                    \
                 if (i == 0) {                                                                        \
                     for (int e = 0; e < 3; e++) {                                                    \
@@ -1374,6 +1375,87 @@ WALK(walk_plain, )
 #define WALK_FMA 1
 WALK(walk_fma, __attribute__((target("fma"))))
 #endif
+
+/* batch.tcp_jacobian from the walk's results: tcp = flange @ tool (numpy's (N, 4, 4) @ (4, 4):
+ * fma(a3, b3, fma(a2, b2, fma(a1, b1, fma(a0, b0, 0.0))))), and per joint the rows of the Jacobian as
+ * numpy builds them: (axis x (tcp - origin), axis) for a revolute joint, (axis, axis * 0) for a
+ * prismatic one; jac (N, dof, 6), the transpose of the (N, 6, dof) answer. */
+#define TCP_JACOBIAN(name, attribute)                                                                \
+    attribute static void name(const double *st, Py_ssize_t dof, Py_ssize_t n, const double *tool,   \
+                               const double *org, const double *ax, const double *fl, double *tcp,   \
+                               double *jac)                                                          \
+    {                                                                                                \
+        for (Py_ssize_t s = 0; s < n; s++) {                                                         \
+            const double *f = fl + 16 * s;                                                           \
+            double *t = tcp + 16 * s;                                                                \
+            for (int r = 0; r < 4; r++)                                                              \
+                for (int c = 0; c < 4; c++)                                                          \
+                    t[4 * r + c] = fma(f[4 * r + 3], tool[12 + c],                                   \
+                                       fma(f[4 * r + 2], tool[8 + c],                                \
+                                           fma(f[4 * r + 1], tool[4 + c], fma(f[4 * r], tool[c], 0.0)))); \
+            for (Py_ssize_t i = 0; i < dof; i++) {                                                   \
+                const double *a = ax + (s * dof + i) * 3, *o = org + (s * dof + i) * 3;              \
+                double *row = jac + (s * dof + i) * 6;                                               \
+                if (st[i * STEP + 33] != 0.0) {                                                      \
+                    row[0] = a[0], row[1] = a[1], row[2] = a[2];                                     \
+                    row[3] = a[0] * 0.0, row[4] = a[1] * 0.0, row[5] = a[2] * 0.0;                   \
+                }                                                                                    \
+                else {                                                                               \
+                    const double d0 = t[3] - o[0], d1 = t[7] - o[1], d2 = t[11] - o[2];              \
+                    row[0] = a[1] * d2 - a[2] * d1;                                                  \
+                    row[1] = a[2] * d0 - a[0] * d2;                                                  \
+                    row[2] = a[0] * d1 - a[1] * d0;                                                  \
+                    row[3] = a[0], row[4] = a[1], row[5] = a[2];                                     \
+                }                                                                                    \
+            }                                                                                        \
+        }                                                                                            \
+    }
+
+TCP_JACOBIAN(tcp_jacobian_plain, )
+#ifdef WALK_FMA
+TCP_JACOBIAN(tcp_jacobian_fma, __attribute__((target("fma"))))
+#endif
+
+/* tcp_jacobian(steps, tool, origins, axes, flange, tcp, jac): chain_frames' results (N, dof, 3),
+ * (N, dof, 3), (N, 4, 4) and the tool (4, 4) into tcp (N, 4, 4) and jac (N, dof, 6). */
+static PyObject *tcp_jacobian(PyObject *self, PyObject *args)
+{
+    PyObject *objs[7];
+    if (!PyArg_ParseTuple(args, "OOOOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5], &objs[6]))
+        return NULL;
+    Py_buffer views[7];
+    if (get_buffers(objs, views, 7, 2) < 0)
+        return NULL;
+    PyObject *result = NULL;
+    Py_ssize_t dof = (views[0].len / (Py_ssize_t)sizeof(double) - 12) / STEP;
+    Py_ssize_t n = views[4].len / (Py_ssize_t)(16 * sizeof(double));
+    const Py_ssize_t d = sizeof(double);
+    int bad = dof < 1 || views[0].len != (dof * STEP + 12) * d || views[1].len != 16 * d ||
+              views[2].len != n * dof * 3 * d || views[3].len != n * dof * 3 * d || views[5].len != n * 16 * d ||
+              views[6].len != n * dof * 6 * d;
+    for (int i = 0; i < 7; i++)
+        bad = bad || strcmp(views[i].format, "d");
+    if (bad) {
+        PyErr_SetString(PyExc_ValueError,
+                        "tcp_jacobian: float64 steps, (4,4), (N,dof,3), (N,dof,3), (N,4,4), (N,4,4), (N,dof,6) expected");
+        goto done;
+    }
+    Py_BEGIN_ALLOW_THREADS
+#ifdef WALK_FMA
+    if (__builtin_cpu_supports("fma"))
+        tcp_jacobian_fma(views[0].buf, dof, n, views[1].buf, views[2].buf, views[3].buf, views[4].buf,
+                         views[5].buf, views[6].buf);
+    else
+#endif
+        tcp_jacobian_plain(views[0].buf, dof, n, views[1].buf, views[2].buf, views[3].buf, views[4].buf,
+                           views[5].buf, views[6].buf);
+    Py_END_ALLOW_THREADS
+    result = Py_None;
+    Py_INCREF(result);
+done:
+    release_buffers(views, 7);
+    return result;
+}
 
 /* chain_frames(steps, q, origins, axes, flange): batch._Prepared.packed (dof * STEP + 12: the steps,
  * then the end rotation 9 and position 3), joints (N, dof), into origins (N, dof, 3), axes
@@ -1432,6 +1514,8 @@ static PyMethodDef methods[] = {
      "turns(kernel, rows, codes, near, sort): turns_of_each and the nearest-first order, or None."},
     {"ur_solve_batch", ur_solve_batch, METH_VARARGS,
      "ur_solve_batch(kernel, matrices, hints, out, ok): ik_ur.solve_batch into out and ok."},
+    {"tcp_jacobian", tcp_jacobian, METH_VARARGS,
+     "tcp_jacobian(steps, tool, origins, axes, flange, tcp, jac): batch.tcp_jacobian from chain_frames' results."},
     {"chain_frames", chain_frames, METH_VARARGS,
      "chain_frames(steps, q, origins, axes, flange): batch.joint_frames into origins, axes and flange."},
     {NULL, NULL, 0, NULL},

@@ -151,6 +151,12 @@ def _cross(a, b):
 def tcp_jacobian(chain, q: np.ndarray, tool: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """TCP poses (N, 4, 4) and geometric Jacobians (N, 6, n) of the TCP point (rows v, w)."""
     origins, axes, flange = joint_frames(chain, q)
+    kernel = native.kernel
+    if kernel is not None:  # the same numbers, compiled; the Jacobian laid out as numpy's below
+        tcp, jac = np.empty((len(flange), 4, 4)), np.empty((len(flange), chain.dof, 6))
+        kernel.tcp_jacobian(_prepared(chain).packed, np.ascontiguousarray(tool, dtype=float), origins, axes, flange,
+                            tcp, jac)
+        return tcp, jac.transpose(0, 2, 1)
     tcp = flange @ tool
     revolute = _prepared(chain).revolute
     linear = np.where(revolute[None, :, None], _cross(axes, tcp[:, None, :3, 3] - origins), axes)

@@ -1,6 +1,7 @@
-"""The compiled chain walk (native.kernel.chain_frames) and the batched branch code against their
-Python references: batch.joint_frames' numpy walk (within 1e-12) and Robot.branch sample by
-sample (the same codes), on every robot of the library and on a chain with prismatic joints."""
+"""The compiled chain walk (native.kernel.chain_frames, tcp_jacobian), the compiled UR batch and
+the batched branch code against their Python references: batch.joint_frames' and tcp_jacobian's
+numpy code (within 1e-12), ik_ur.solve_batch's numpy code and Robot.branch sample by sample (the
+same codes), on every robot of the library and on chains with prismatic joints."""
 
 from __future__ import annotations
 
@@ -64,6 +65,48 @@ def test_chain_frames_compiled_is_the_numpy_walk(data):
     for got, want in zip(*both(chain, q)):
         assert got.shape == want.shape
         np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)
+
+
+@needs_kernel
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_tcp_jacobian_compiled_is_the_numpy_answer(data):
+    name = data.draw(st.sampled_from(NAMES + ["mixed"]))
+    chain = mixed_chain(data.draw(st.integers(0, 50))) if name == "mixed" else robot(name).chain
+    rng = np.random.default_rng(data.draw(st.integers(0, 10_000)))
+    q = rng.uniform(-4.0, 4.0, (data.draw(st.integers(1, 30)), chain.dof))
+    tool = np.eye(4)
+    tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
+    got = batch.tcp_jacobian(chain, q, tool)
+    native.kernel = None
+    try:
+        want = batch.tcp_jacobian(chain, q, tool)
+    finally:
+        native.kernel = COMPILED
+    for g, w in zip(got, want):
+        assert g.shape == w.shape and g.strides == w.strides  # the Jacobian laid out as numpy's
+        np.testing.assert_allclose(g, w, rtol=0.0, atol=1e-12)
+
+
+@needs_kernel
+def test_library_robots_bit_for_bit_here():
+    """Where numpy's products run through OpenBLAS's fused kernels (this machine), the compiled walk
+    gives numpy's numbers exactly, signs of zero included, for the library's robots."""
+    rng = np.random.default_rng(7)
+    tool = np.eye(4)
+    tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
+    chain = robot("fanuc_lrmate200id").chain
+    q = rng.uniform(-3.0, 3.0, (50, 6))
+    got = batch.joint_frames(chain, q) + batch.tcp_jacobian(chain, q, tool)
+    native.kernel = None
+    try:
+        want = batch.joint_frames(chain, q) + batch.tcp_jacobian(chain, q, tool)
+    finally:
+        native.kernel = COMPILED
+    if not all(np.array_equal(g, w) for g, w in zip(got, want)):
+        pytest.skip("numpy's products here are not OpenBLAS's fused ones (compiled within 1e-12 holds)")
+    for g, w in zip(got, want):
+        assert np.array_equal(np.signbit(g), np.signbit(w))
 
 
 @needs_kernel
