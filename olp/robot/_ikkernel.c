@@ -1457,6 +1457,108 @@ done:
     return result;
 }
 
+/* batch.tcp_jacobian_one: its walk with 2-D products (numpy's 3x3 @ 3 and 3x3 @ 3x3 sum as the
+ * batched ones above), a joint's turn a0 + sin q a1 + (1 - cos q) a2 element by element as numpy
+ * does it (no fused multiply-add), tcp = flange @ tool; jac (6, dof) rows v then w. */
+#define TCP_JACOBIAN_ONE(name, attribute)                                                            \
+    attribute static void name(const double *st, Py_ssize_t dof, const double *q, const double *tool, \
+                               double *tcp, double *jac)                                             \
+    {                                                                                                \
+        double rot[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}, pos[3] = {0.0, 0.0, 0.0};     \
+        double local[9], tmp[9], v[3], f[16], org[3 * 16], ax[3 * 16];                               \
+        for (Py_ssize_t i = 0; i < dof; i++) {                                                       \
+            const double *step = st + i * STEP;                                                      \
+            const double *offset = step, *axis = step + 3, *a0 = step + 6, *a1 = step + 15;          \
+            const double *a2 = step + 24;                                                            \
+            MAT3_VEC(rot, offset, v)                                                                 \
+            for (int e = 0; e < 3; e++)                                                              \
+                pos[e] = pos[e] + v[e];                                                              \
+            memcpy(org + 3 * i, pos, sizeof(pos));                                                   \
+            MAT3_VEC(rot, axis, (ax + 3 * i))                                                        \
+            if (step[33] != 0.0) {                                                                   \
+                MAT3_MUL(rot, a0, tmp)                                                               \
+                for (int e = 0; e < 3; e++)                                                          \
+                    pos[e] = pos[e] + ax[3 * i + e] * q[i];                                          \
+            }                                                                                        \
+            else {                                                                                   \
+                const double sn = sin(q[i]), cs = 1.0 - cos(q[i]);                                   \
+                for (int e = 0; e < 9; e++) {                                                        \
+                    const double first = a0[e] + sn * a1[e];                                         \
+                    local[e] = first + cs * a2[e];                                                   \
+                }                                                                                    \
+                MAT3_MUL(rot, local, tmp)                                                            \
+            }                                                                                        \
+            memcpy(rot, tmp, sizeof(rot));                                                           \
+        }                                                                                            \
+        MAT3_MUL(rot, (st + dof * STEP), tmp)                                                        \
+        MAT3_VEC(rot, (st + dof * STEP + 9), v)                                                      \
+        for (int r = 0; r < 3; r++) {                                                                \
+            f[4 * r] = tmp[3 * r], f[4 * r + 1] = tmp[3 * r + 1], f[4 * r + 2] = tmp[3 * r + 2];     \
+            f[4 * r + 3] = pos[r] + v[r];                                                            \
+        }                                                                                            \
+        f[12] = f[13] = f[14] = 0.0;                                                                 \
+        f[15] = 1.0;                                                                                 \
+        for (int r = 0; r < 4; r++)                                                                  \
+            for (int c = 0; c < 4; c++)                                                              \
+                tcp[4 * r + c] = fma(f[4 * r + 3], tool[12 + c],                                     \
+                                     fma(f[4 * r + 2], tool[8 + c],                                  \
+                                         fma(f[4 * r + 1], tool[4 + c], fma(f[4 * r], tool[c], 0.0)))); \
+        for (Py_ssize_t i = 0; i < dof; i++) {                                                       \
+            const double *a = ax + 3 * i;                                                            \
+            const double d0 = tcp[3] - org[3 * i], d1 = tcp[7] - org[3 * i + 1];                     \
+            const double d2 = tcp[11] - org[3 * i + 2];                                              \
+            if (st[i * STEP + 33] != 0.0) {                                                          \
+                jac[i] = a[0], jac[dof + i] = a[1], jac[2 * dof + i] = a[2];                         \
+                jac[3 * dof + i] = jac[4 * dof + i] = jac[5 * dof + i] = 0.0;                        \
+            }                                                                                        \
+            else {                                                                                   \
+                jac[i] = a[1] * d2 - a[2] * d1;                                                      \
+                jac[dof + i] = a[2] * d0 - a[0] * d2;                                                \
+                jac[2 * dof + i] = a[0] * d1 - a[1] * d0;                                            \
+                jac[3 * dof + i] = a[0], jac[4 * dof + i] = a[1], jac[5 * dof + i] = a[2];           \
+            }                                                                                        \
+        }                                                                                            \
+    }
+
+TCP_JACOBIAN_ONE(tcp_jacobian_one_plain, )
+#ifdef WALK_FMA
+TCP_JACOBIAN_ONE(tcp_jacobian_one_fma, __attribute__((target("fma"))))
+#endif
+
+/* tcp_jacobian_one(steps, q, tool, tcp, jac): one joint vector (dof,) and the tool (4, 4) into tcp
+ * (4, 4) and jac (6, dof); at most 16 joints. */
+static PyObject *tcp_jacobian_one(PyObject *self, PyObject *args)
+{
+    PyObject *objs[5];
+    if (!PyArg_ParseTuple(args, "OOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4]))
+        return NULL;
+    Py_buffer views[5];
+    if (get_buffers(objs, views, 5, 2) < 0)
+        return NULL;
+    PyObject *result = NULL;
+    const Py_ssize_t d = sizeof(double);
+    Py_ssize_t dof = (views[0].len / d - 12) / STEP;
+    int bad = dof < 1 || dof > 16 || views[0].len != (dof * STEP + 12) * d || views[1].len != dof * d ||
+              views[2].len != 16 * d || views[3].len != 16 * d || views[4].len != 6 * dof * d;
+    for (int i = 0; i < 5; i++)
+        bad = bad || strcmp(views[i].format, "d");
+    if (bad) {
+        PyErr_SetString(PyExc_ValueError, "tcp_jacobian_one: float64 steps, (dof,), (4,4), (4,4), (6,dof) expected");
+        goto done;
+    }
+#ifdef WALK_FMA
+    if (__builtin_cpu_supports("fma"))
+        tcp_jacobian_one_fma(views[0].buf, dof, views[1].buf, views[2].buf, views[3].buf, views[4].buf);
+    else
+#endif
+        tcp_jacobian_one_plain(views[0].buf, dof, views[1].buf, views[2].buf, views[3].buf, views[4].buf);
+    result = Py_None;
+    Py_INCREF(result);
+done:
+    release_buffers(views, 5);
+    return result;
+}
+
 /* chain_frames(steps, q, origins, axes, flange): batch._Prepared.packed (dof * STEP + 12: the steps,
  * then the end rotation 9 and position 3), joints (N, dof), into origins (N, dof, 3), axes
  * (N, dof, 3) and flange (N, 4, 4): joint_frames' walk down the chain, sample by sample. */
@@ -1516,6 +1618,8 @@ static PyMethodDef methods[] = {
      "ur_solve_batch(kernel, matrices, hints, out, ok): ik_ur.solve_batch into out and ok."},
     {"tcp_jacobian", tcp_jacobian, METH_VARARGS,
      "tcp_jacobian(steps, tool, origins, axes, flange, tcp, jac): batch.tcp_jacobian from chain_frames' results."},
+    {"tcp_jacobian_one", tcp_jacobian_one, METH_VARARGS,
+     "tcp_jacobian_one(steps, q, tool, tcp, jac): batch.tcp_jacobian_one into tcp and jac."},
     {"chain_frames", chain_frames, METH_VARARGS,
      "chain_frames(steps, q, origins, axes, flange): batch.joint_frames into origins, axes and flange."},
     {NULL, NULL, 0, NULL},

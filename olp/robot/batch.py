@@ -100,8 +100,14 @@ def tcp_jacobian_one(chain, q: np.ndarray, tool: np.ndarray) -> tuple[np.ndarray
     """TCP pose (4, 4) and Jacobian (6, n) for one joint vector: `tcp_jacobian` without the batch
     overhead, for sequential solves along a path."""
     prep = _prepared(chain)
-    rot, pos = np.eye(3), np.zeros(3)
     n = chain.dof
+    kernel = native.kernel
+    if kernel is not None and n <= 16:  # the same numbers, compiled
+        tcp, jac = np.empty((4, 4)), np.empty((6, n))
+        kernel.tcp_jacobian_one(prep.packed, np.ascontiguousarray(q, dtype=float),
+                                np.ascontiguousarray(tool, dtype=float), tcp, jac)
+        return tcp, jac
+    rot, pos = np.eye(3), np.zeros(3)
     origins, axes = np.empty((n, 3)), np.empty((n, 3))
     for i, (offset, axis, prismatic, a0, a1, a2) in enumerate(prep.steps):
         pos = pos + rot @ offset

@@ -1,4 +1,4 @@
-"""The compiled chain walk (native.kernel.chain_frames, tcp_jacobian), the compiled UR batch and
+"""The compiled chain walk (native.kernel.chain_frames, tcp_jacobian, tcp_jacobian_one), the compiled UR batch and
 the batched branch code against their Python references: batch.joint_frames' and tcp_jacobian's
 numpy code (within 1e-12), ik_ur.solve_batch's numpy code and Robot.branch sample by sample (the
 same codes), on every robot of the library and on chains with prismatic joints."""
@@ -85,6 +85,28 @@ def test_tcp_jacobian_compiled_is_the_numpy_answer(data):
         native.kernel = COMPILED
     for g, w in zip(got, want):
         assert g.shape == w.shape and g.strides == w.strides  # the Jacobian laid out as numpy's
+        np.testing.assert_allclose(g, w, rtol=0.0, atol=1e-12)
+
+
+@needs_kernel
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_tcp_jacobian_one_compiled_is_the_python_answer(data):
+    name = data.draw(st.sampled_from(NAMES + ["mixed"]))
+    chain = mixed_chain(data.draw(st.integers(0, 50))) if name == "mixed" else robot(name).chain
+    rng = np.random.default_rng(data.draw(st.integers(0, 10_000)))
+    q = rng.uniform(-4.0, 4.0, chain.dof)
+    tool = np.eye(4)
+    if data.draw(st.booleans()):
+        tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
+    got = batch.tcp_jacobian_one(chain, q, tool)
+    native.kernel = None
+    try:
+        want = batch.tcp_jacobian_one(chain, q, tool)
+    finally:
+        native.kernel = COMPILED
+    for g, w in zip(got, want):
+        assert g.shape == w.shape
         np.testing.assert_allclose(g, w, rtol=0.0, atol=1e-12)
 
 
