@@ -13,7 +13,8 @@ import numpy as np
 
 from olp.sim.world import ALL_LINKS, World
 
-FEW = 6  # pairs up to which `gaps_of` works in plain Python
+FEW = 32  # pairs up to which `gaps_of` works in plain Python (a cell of 60 pairs and 200 boxes: it costs
+# less than the numpy expression up to about 35)
 
 
 class PhaseBoxes:

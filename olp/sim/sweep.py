@@ -189,6 +189,7 @@ class _Sweeper:
         self.t0 = phase.t0
         self.i0 = max(min(bisect_right(times, phase.t0), last) - 1, 0)  # the samples _set uses
         self.i1 = max(min(bisect_right(times, phase.t1), last), self.i0 + 1)
+        self.phase_times = times[self.i0:self.i1 + 1]
         # what the phase's pairs and the path give (margins, bounds and their stacked matrix, reaches,
         # the pairs' keys), kept with the path's derived quantities (`_derived`): a warm check reads them
         key = ("setup", phase.t0, phase.t1, o, tuple(sorted(world.gripped.items())),
@@ -229,8 +230,9 @@ class _Sweeper:
                 self.due[ks] = self._dues(ks, phase.t0, [budget for _, budget in later])
         self._update_many(np.array(fresh, dtype=int), phase.t0, True)
         now = phase.t0
+        least = np.minimum.reduce  # (the ufunc itself: no wrapper per state)
         while n:
-            nxt = float(self.due.min())
+            nxt = float(least(self.due))
             if nxt >= phase.t1:
                 break
             nxt = min(max(nxt, now + o.min_step), phase.t1)
@@ -238,7 +240,7 @@ class _Sweeper:
             # measure now whatever is due, and what would fall due within its last half period,
             # so that one state serves several pairs
             soon = ((1.0 - EARLY) * self.due + EARLY * self.last <= nxt) & np.isnan(self.left)
-            self._update_many(np.flatnonzero(soon), nxt, False)
+            self._update_many(soon.nonzero()[0], nxt, False)
             now = nxt
             if self.progress is not None:
                 self.progress(now)
@@ -345,14 +347,15 @@ class _Sweeper:
         """`_update_many` of a few pairs, where numpy's per-call cost would be most of the work."""
         gaps = self.boxes.few_gaps(ks)
         status, reach, margin, min_motion = self.status, self.reach, self.margin, self.o.min_motion
-        fast, budgets = [], []
+        fast, budgets, slow = [], [], []
         for k, gap in zip(ks, gaps):
             if status[k] == CLEAR and gap >= reach[k] and gap >= margin[k]:
                 fast.append(k)
                 budgets.append(max(gap - margin[k], min_motion))
-        for k, gap in zip(ks, gaps):
-            if not (fast and k in fast):
-                self._update(k, time, first, gap)
+            else:
+                slow.append((k, gap))
+        for k, gap in slow:
+            self._update(k, time, first, gap)
         if fast:
             self.last[fast] = time
             self.due[fast] = self._dues(fast, time, budgets)
@@ -603,19 +606,22 @@ class _Sweeper:
         t0, t1 = t[j - 1], t[j]
         s = 0.0 if t1 <= t0 else min(max((time - t0) / (t1 - t0), 0.0), 1.0)
         j -= i0  # cumulative starts at the phase's first sample
+        before, n, times, end = j - 1, i1 - i0 + 1, self.phase_times, t[i1]
         out, left, nan = [], [], np.nan
         for k, budget in zip(ks, budgets):
             cumulative = cumulatives[k]
-            target = cumulative[j - 1] + s * (cumulative[j] - cumulative[j - 1]) + budget
-            i = bisect_left(cumulative, target, j - 1)
-            if i >= len(cumulative):  # not within the phase: the next one goes on with what is left
+            c0 = cumulative[before]
+            target = c0 + s * (cumulative[j] - c0) + budget
+            i = bisect_left(cumulative, target, before)
+            if i >= n:  # not within the phase: the next one goes on with what is left
                 left.append(target - cumulative[-1])
-                out.append(t[i1])
+                out.append(end)
                 continue
             left.append(nan)
             w0, w1 = cumulative[i - 1], cumulative[i]
-            f = 0.0 if w1 <= w0 else (target - w0) / (w1 - w0)
-            out.append(max(time, t[i0 + i - 1] + f * (t[i0 + i] - t[i0 + i - 1])))
+            a = times[i - 1]
+            due = a + ((target - w0) / (w1 - w0) if w1 > w0 else 0.0) * (times[i] - a)
+            out.append(due if due > time else time)
         self.left[ks] = left
         return out
 

@@ -324,7 +324,7 @@ class World:
         if part not in self.part_poses:
             raise KeyError(f"cell {self.cell.name!r} has no part {part!r}")
         if part not in self.gripped:
-            self.gripped[part] = self.flange_pose().inv() @ self.part_poses[part]
+            self.gripped[part] = _relative(self._flange, self.part_poses[part])
             self._forget_boxes(part)
 
     def release(self, part: str) -> None:
@@ -332,7 +332,7 @@ class World:
         relative = self.gripped.pop(part, None)
         if relative is not None:
             self._forget_boxes(part)
-            self.part_poses[part] = self.flange_pose() @ relative
+            self.part_poses[part] = _composed(self._flange, relative)
             self.p.resetBasePositionAndOrientation(self.uid(part), *pb_pose(self.part_poses[part]),
                                                    physicsClientId=self.client)
 
@@ -568,3 +568,51 @@ def link_segments(robot) -> dict[str, int]:
             link = joint.parent
         out[name] = segment
     return out
+
+
+# Poses of grip and release in plain floats (double precision; PyBullet's transform helpers work in
+# single precision, Pose algebra on numpy costs more than the rest of a sweep phase's setup)
+
+
+def _rotated(q: tuple, v: tuple) -> tuple:
+    """Vector v rotated by the unit quaternion q = (x, y, z, w)."""
+    x, y, z, w = q
+    vx, vy, vz = v
+    tx, ty, tz = 2 * (y * vz - z * vy), 2 * (z * vx - x * vz), 2 * (x * vy - y * vx)  # t = 2 q.xyz x v
+    return (vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz, vz + w * tz + x * ty - y * tx)
+
+
+def _product(a: tuple, b: tuple) -> tuple:
+    """Quaternion product a b, both (x, y, z, w)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+def _unit(q: tuple) -> tuple:
+    """q scaled to unit length (PyBullet's quaternions are unit in single precision only; Pose's are
+    made unit in double)."""
+    x, y, z, w = q
+    n = (x * x + y * y + z * z + w * w) ** 0.5
+    return (x / n, y / n, z / n, w / n)
+
+
+def _composed(frame: tuple, pose: Pose) -> Pose:
+    """frame . pose, frame as PyBullet's (position, quaternion x y z w)."""
+    (px, py, pz), q = frame[0], _unit(frame[1])
+    w, x, y, z = pose.quaternion
+    dx, dy, dz = _rotated(q, tuple(pose.position))
+    qx, qy, qz, qw = _product(q, (x, y, z, w))
+    return Pose((px + dx, py + dy, pz + dz), (qw, qx, qy, qz))
+
+
+def _relative(frame: tuple, pose: Pose) -> Pose:
+    """frame^-1 . pose, frame as PyBullet's (position, quaternion x y z w)."""
+    (px, py, pz), (x, y, z, w) = frame[0], _unit(frame[1])
+    inverse = (-x, -y, -z, w)
+    (ox, oy, oz), (vw, vx, vy, vz) = pose.position, pose.quaternion
+    position = _rotated(inverse, (ox - px, oy - py, oz - pz))
+    qx, qy, qz, qw = _product(inverse, (vx, vy, vz, vw))
+    return Pose(position, (qw, qx, qy, qz))
+
