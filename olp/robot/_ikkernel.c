@@ -27,6 +27,8 @@
 #define UR_CONST 86 /* ik_ur.native_constants */
 #define CHAIN (6 * 16 + 16 + 18 + 3)
 #define DOF 6
+#define STEP 34 /* batch.joint_frames' steps, per joint: offset 3, axis in the frame before it 3, A0 9, A1 9,
+                 A2 9, prismatic 1 */
 #define CAPSULE "olp.robot._ikkernel.Kernel"
 
 static const double PI = 3.141592653589793;
@@ -355,6 +357,34 @@ static int get_buffers(PyObject **objs, Py_buffer *views, int n, int writable)
         }
     }
     return 0;
+}
+
+static void release_buffers(Py_buffer *views, int n);
+
+/* the buffers of a call's n arguments, all float64 arrays, the last `writable` writable; the
+ * number of joints of the first (batch._Prepared.packed: STEP values per joint and 12) */
+static Py_ssize_t argument_buffers(PyObject *args, Py_buffer *views, int n, int writable, const char *name)
+{
+    if (PyTuple_GET_SIZE(args) != n) {
+        PyErr_Format(PyExc_TypeError, "%s takes %d arguments", name, n);
+        return -1;
+    }
+    if (get_buffers(PySequence_Fast_ITEMS(args), views, n, writable) < 0)
+        return -1;
+    for (int i = 0; i < n; i++) {
+        if (strcmp(views[i].format, "d")) {
+            PyErr_Format(PyExc_ValueError, "%s: float64 arrays expected", name);
+            release_buffers(views, n);
+            return -1;
+        }
+    }
+    Py_ssize_t dof = (views[0].len / (Py_ssize_t)sizeof(double) - 12) / STEP;
+    if (dof < 1 || views[0].len != (dof * STEP + 12) * (Py_ssize_t)sizeof(double)) {
+        PyErr_Format(PyExc_ValueError, "%s: the chain's steps (batch._Prepared.packed) expected first", name);
+        release_buffers(views, n);
+        return -1;
+    }
+    return dof;
 }
 
 static void release_buffers(Py_buffer *views, int n)
@@ -1297,7 +1327,6 @@ done:
 
 /* -- batched forward kinematics (olp.robot.batch.joint_frames) ----------------------------------- */
 
-#define STEP 34 /* per joint: offset 3, axis in the frame before it 3, A0 9, A1 9, A2 9, prismatic 1 */
 
 /* The products of joint_frames as numpy computes them here (its matmul through OpenBLAS, whose
  * kernels fuse multiply-adds): explicit fma() in the same order, so the compiled walk gives numpy's
@@ -1370,11 +1399,44 @@ done:
         }                                                                                            \
     }
 
-WALK(walk_plain, )
 #if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
-#define WALK_FMA 1
-WALK(walk_fma, __attribute__((target("fma"))))
+#define FMA_TARGET __attribute__((target("fma")))
+static int use_fma(void) { return __builtin_cpu_supports("fma"); }
+#else
+#define FMA_TARGET
+static int use_fma(void) { return 0; }
 #endif
+/* a function of these macros built twice, name_plain and name_fma; DISPATCH calls the one to run */
+#define BUILD_BOTH(M, name) M(name##_plain, ) M(name##_fma, FMA_TARGET)
+#define DISPATCH(name, ...) (use_fma() ? name##_fma(__VA_ARGS__) : name##_plain(__VA_ARGS__))
+
+/* tcp = f @ tool for 4x4 row-major (numpy's (N, 4, 4) @ (4, 4)): fma(a3, b3, fma(a2, b2, fma(a1, b1,
+ * fma(a0, b0, 0.0)))) */
+#define TOOL_PRODUCT(f, tool, tcp)                                                                   \
+    for (int r_ = 0; r_ < 4; r_++)                                                                   \
+        for (int c_ = 0; c_ < 4; c_++)                                                               \
+            (tcp)[4 * r_ + c_] = fma((f)[4 * r_ + 3], (tool)[12 + c_],                               \
+                                     fma((f)[4 * r_ + 2], (tool)[8 + c_],                            \
+                                         fma((f)[4 * r_ + 1], (tool)[4 + c_], fma((f)[4 * r_], (tool)[c_], 0.0))));
+
+/* one joint's column of the TCP Jacobian, its six entries `stride` apart: (axis x (tcp - origin),
+ * axis) for a revolute joint, (axis, zero) for a prismatic one (zeros signed as axis * 0.0 where
+ * `signed_zero`, as batch.tcp_jacobian's numpy gives them, else 0.0) */
+#define JACOBIAN_COLUMN(a, o, tcp, prismatic, signed_zero, out, stride)                              \
+    if (prismatic) {                                                                                 \
+        (out)[0] = (a)[0], (out)[(stride)] = (a)[1], (out)[2 * (stride)] = (a)[2];                   \
+        for (int k_ = 0; k_ < 3; k_++)                                                               \
+            (out)[(3 + k_) * (stride)] = (signed_zero) ? (a)[k_] * 0.0 : 0.0;                        \
+    }                                                                                                \
+    else {                                                                                           \
+        const double d0_ = (tcp)[3] - (o)[0], d1_ = (tcp)[7] - (o)[1], d2_ = (tcp)[11] - (o)[2];     \
+        (out)[0] = (a)[1] * d2_ - (a)[2] * d1_;                                                      \
+        (out)[(stride)] = (a)[2] * d0_ - (a)[0] * d2_;                                               \
+        (out)[2 * (stride)] = (a)[0] * d1_ - (a)[1] * d0_;                                           \
+        (out)[3 * (stride)] = (a)[0], (out)[4 * (stride)] = (a)[1], (out)[5 * (stride)] = (a)[2];   \
+    }
+
+BUILD_BOTH(WALK, walk)
 
 /* batch.tcp_jacobian from the walk's results: tcp = flange @ tool (numpy's (N, 4, 4) @ (4, 4):
  * fma(a3, b3, fma(a2, b2, fma(a1, b1, fma(a0, b0, 0.0))))), and per joint the rows of the Jacobian as
@@ -1388,67 +1450,37 @@ WALK(walk_fma, __attribute__((target("fma"))))
         for (Py_ssize_t s = 0; s < n; s++) {                                                         \
             const double *f = fl + 16 * s;                                                           \
             double *t = tcp + 16 * s;                                                                \
-            for (int r = 0; r < 4; r++)                                                              \
-                for (int c = 0; c < 4; c++)                                                          \
-                    t[4 * r + c] = fma(f[4 * r + 3], tool[12 + c],                                   \
-                                       fma(f[4 * r + 2], tool[8 + c],                                \
-                                           fma(f[4 * r + 1], tool[4 + c], fma(f[4 * r], tool[c], 0.0)))); \
+            TOOL_PRODUCT(f, tool, t)                                                                 \
             for (Py_ssize_t i = 0; i < dof; i++) {                                                   \
                 const double *a = ax + (s * dof + i) * 3, *o = org + (s * dof + i) * 3;              \
                 double *row = jac + (s * dof + i) * 6;                                               \
-                if (st[i * STEP + 33] != 0.0) {                                                      \
-                    row[0] = a[0], row[1] = a[1], row[2] = a[2];                                     \
-                    row[3] = a[0] * 0.0, row[4] = a[1] * 0.0, row[5] = a[2] * 0.0;                   \
-                }                                                                                    \
-                else {                                                                               \
-                    const double d0 = t[3] - o[0], d1 = t[7] - o[1], d2 = t[11] - o[2];              \
-                    row[0] = a[1] * d2 - a[2] * d1;                                                  \
-                    row[1] = a[2] * d0 - a[0] * d2;                                                  \
-                    row[2] = a[0] * d1 - a[1] * d0;                                                  \
-                    row[3] = a[0], row[4] = a[1], row[5] = a[2];                                     \
-                }                                                                                    \
+                JACOBIAN_COLUMN(a, o, t, st[i * STEP + 33] != 0.0, 1, row, 1)                        \
             }                                                                                        \
         }                                                                                            \
     }
 
-TCP_JACOBIAN(tcp_jacobian_plain, )
-#ifdef WALK_FMA
-TCP_JACOBIAN(tcp_jacobian_fma, __attribute__((target("fma"))))
-#endif
+BUILD_BOTH(TCP_JACOBIAN, tcp_jacobian)
 
 /* tcp_jacobian(steps, tool, origins, axes, flange, tcp, jac): chain_frames' results (N, dof, 3),
  * (N, dof, 3), (N, 4, 4) and the tool (4, 4) into tcp (N, 4, 4) and jac (N, dof, 6). */
 static PyObject *tcp_jacobian(PyObject *self, PyObject *args)
 {
-    PyObject *objs[7];
-    if (!PyArg_ParseTuple(args, "OOOOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5], &objs[6]))
-        return NULL;
     Py_buffer views[7];
-    if (get_buffers(objs, views, 7, 2) < 0)
+    Py_ssize_t dof = argument_buffers(args, views, 7, 2, "tcp_jacobian");
+    if (dof < 0)
         return NULL;
     PyObject *result = NULL;
-    Py_ssize_t dof = (views[0].len / (Py_ssize_t)sizeof(double) - 12) / STEP;
     Py_ssize_t n = views[4].len / (Py_ssize_t)(16 * sizeof(double));
     const Py_ssize_t d = sizeof(double);
-    int bad = dof < 1 || views[0].len != (dof * STEP + 12) * d || views[1].len != 16 * d ||
-              views[2].len != n * dof * 3 * d || views[3].len != n * dof * 3 * d || views[5].len != n * 16 * d ||
-              views[6].len != n * dof * 6 * d;
-    for (int i = 0; i < 7; i++)
-        bad = bad || strcmp(views[i].format, "d");
-    if (bad) {
+    if (views[1].len != 16 * d || views[2].len != n * dof * 3 * d || views[3].len != n * dof * 3 * d ||
+        views[5].len != n * 16 * d || views[6].len != n * dof * 6 * d) {
         PyErr_SetString(PyExc_ValueError,
                         "tcp_jacobian: float64 steps, (4,4), (N,dof,3), (N,dof,3), (N,4,4), (N,4,4), (N,dof,6) expected");
         goto done;
     }
     Py_BEGIN_ALLOW_THREADS
-#ifdef WALK_FMA
-    if (__builtin_cpu_supports("fma"))
-        tcp_jacobian_fma(views[0].buf, dof, n, views[1].buf, views[2].buf, views[3].buf, views[4].buf,
-                         views[5].buf, views[6].buf);
-    else
-#endif
-        tcp_jacobian_plain(views[0].buf, dof, n, views[1].buf, views[2].buf, views[3].buf, views[4].buf,
-                           views[5].buf, views[6].buf);
+    DISPATCH(tcp_jacobian, views[0].buf, dof, n, views[1].buf, views[2].buf, views[3].buf, views[4].buf,
+             views[5].buf, views[6].buf);
     Py_END_ALLOW_THREADS
     result = Py_None;
     Py_INCREF(result);
@@ -1498,60 +1530,31 @@ done:
         }                                                                                            \
         f[12] = f[13] = f[14] = 0.0;                                                                 \
         f[15] = 1.0;                                                                                 \
-        for (int r = 0; r < 4; r++)                                                                  \
-            for (int c = 0; c < 4; c++)                                                              \
-                tcp[4 * r + c] = fma(f[4 * r + 3], tool[12 + c],                                     \
-                                     fma(f[4 * r + 2], tool[8 + c],                                  \
-                                         fma(f[4 * r + 1], tool[4 + c], fma(f[4 * r], tool[c], 0.0)))); \
+        TOOL_PRODUCT(f, tool, tcp)                                                                   \
         for (Py_ssize_t i = 0; i < dof; i++) {                                                       \
-            const double *a = ax + 3 * i;                                                            \
-            const double d0 = tcp[3] - org[3 * i], d1 = tcp[7] - org[3 * i + 1];                     \
-            const double d2 = tcp[11] - org[3 * i + 2];                                              \
-            if (st[i * STEP + 33] != 0.0) {                                                          \
-                jac[i] = a[0], jac[dof + i] = a[1], jac[2 * dof + i] = a[2];                         \
-                jac[3 * dof + i] = jac[4 * dof + i] = jac[5 * dof + i] = 0.0;                        \
-            }                                                                                        \
-            else {                                                                                   \
-                jac[i] = a[1] * d2 - a[2] * d1;                                                      \
-                jac[dof + i] = a[2] * d0 - a[0] * d2;                                                \
-                jac[2 * dof + i] = a[0] * d1 - a[1] * d0;                                            \
-                jac[3 * dof + i] = a[0], jac[4 * dof + i] = a[1], jac[5 * dof + i] = a[2];           \
-            }                                                                                        \
+            JACOBIAN_COLUMN((ax + 3 * i), (org + 3 * i), tcp, st[i * STEP + 33] != 0.0, 0,           \
+                            (jac + i), dof)                                                          \
         }                                                                                            \
     }
 
-TCP_JACOBIAN_ONE(tcp_jacobian_one_plain, )
-#ifdef WALK_FMA
-TCP_JACOBIAN_ONE(tcp_jacobian_one_fma, __attribute__((target("fma"))))
-#endif
+BUILD_BOTH(TCP_JACOBIAN_ONE, tcp_jacobian_one)
 
 /* tcp_jacobian_one(steps, q, tool, tcp, jac): one joint vector (dof,) and the tool (4, 4) into tcp
  * (4, 4) and jac (6, dof); at most 16 joints. */
 static PyObject *tcp_jacobian_one(PyObject *self, PyObject *args)
 {
-    PyObject *objs[5];
-    if (!PyArg_ParseTuple(args, "OOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4]))
-        return NULL;
     Py_buffer views[5];
-    if (get_buffers(objs, views, 5, 2) < 0)
+    Py_ssize_t dof = argument_buffers(args, views, 5, 2, "tcp_jacobian_one");
+    if (dof < 0)
         return NULL;
     PyObject *result = NULL;
     const Py_ssize_t d = sizeof(double);
-    Py_ssize_t dof = (views[0].len / d - 12) / STEP;
-    int bad = dof < 1 || dof > 16 || views[0].len != (dof * STEP + 12) * d || views[1].len != dof * d ||
-              views[2].len != 16 * d || views[3].len != 16 * d || views[4].len != 6 * dof * d;
-    for (int i = 0; i < 5; i++)
-        bad = bad || strcmp(views[i].format, "d");
-    if (bad) {
+    if (dof > 16 || views[1].len != dof * d || views[2].len != 16 * d || views[3].len != 16 * d ||
+        views[4].len != 6 * dof * d) {
         PyErr_SetString(PyExc_ValueError, "tcp_jacobian_one: float64 steps, (dof,), (4,4), (4,4), (6,dof) expected");
         goto done;
     }
-#ifdef WALK_FMA
-    if (__builtin_cpu_supports("fma"))
-        tcp_jacobian_one_fma(views[0].buf, dof, views[1].buf, views[2].buf, views[3].buf, views[4].buf);
-    else
-#endif
-        tcp_jacobian_one_plain(views[0].buf, dof, views[1].buf, views[2].buf, views[3].buf, views[4].buf);
+    DISPATCH(tcp_jacobian_one, views[0].buf, dof, views[1].buf, views[2].buf, views[3].buf, views[4].buf);
     result = Py_None;
     Py_INCREF(result);
 done:
@@ -1564,32 +1567,21 @@ done:
  * (N, dof, 3) and flange (N, 4, 4): joint_frames' walk down the chain, sample by sample. */
 static PyObject *chain_frames(PyObject *self, PyObject *args)
 {
-    PyObject *objs[5];
-    if (!PyArg_ParseTuple(args, "OOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4]))
-        return NULL;
     Py_buffer views[5];
-    if (get_buffers(objs, views, 5, 3) < 0)
+    Py_ssize_t dof = argument_buffers(args, views, 5, 3, "chain_frames");
+    if (dof < 0)
         return NULL;
     Py_buffer steps = views[0], joints = views[1], origins = views[2], axes = views[3], flange = views[4];
     PyObject *result = NULL;
-    Py_ssize_t dof = (steps.len / (Py_ssize_t)sizeof(double) - 12) / STEP;
-    Py_ssize_t n = dof > 0 ? joints.len / (Py_ssize_t)(dof * sizeof(double)) : 0;
-    if (dof < 1 || strcmp(steps.format, "d") || strcmp(joints.format, "d") || strcmp(origins.format, "d") ||
-        strcmp(axes.format, "d") || strcmp(flange.format, "d") ||
-        steps.len != (dof * STEP + 12) * (Py_ssize_t)sizeof(double) ||
-        joints.len != n * dof * (Py_ssize_t)sizeof(double) ||
+    Py_ssize_t n = joints.len / (Py_ssize_t)(dof * sizeof(double));
+    if (joints.len != n * dof * (Py_ssize_t)sizeof(double) ||
         origins.len != n * dof * 3 * (Py_ssize_t)sizeof(double) ||
         axes.len != n * dof * 3 * (Py_ssize_t)sizeof(double) || flange.len != n * 16 * (Py_ssize_t)sizeof(double)) {
         PyErr_SetString(PyExc_ValueError, "chain_frames: float64 steps, (N,dof), (N,dof,3), (N,dof,3), (N,4,4) expected");
         goto done;
     }
     Py_BEGIN_ALLOW_THREADS
-#ifdef WALK_FMA
-    if (__builtin_cpu_supports("fma"))
-        walk_fma(steps.buf, dof, n, joints.buf, origins.buf, axes.buf, flange.buf);
-    else
-#endif
-        walk_plain(steps.buf, dof, n, joints.buf, origins.buf, axes.buf, flange.buf);
+    DISPATCH(walk, steps.buf, dof, n, joints.buf, origins.buf, axes.buf, flange.buf);
     Py_END_ALLOW_THREADS
     result = Py_None;
     Py_INCREF(result);

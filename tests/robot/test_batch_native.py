@@ -67,23 +67,33 @@ def test_chain_frames_compiled_is_the_numpy_walk(data):
         np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)
 
 
+def python_too(call):
+    """call() compiled and with the kernel switched off."""
+    got = call()
+    native.kernel = None
+    try:
+        return got, call()
+    finally:
+        native.kernel = COMPILED
+
+
+def drawn_chain_and_tool(data):
+    name = data.draw(st.sampled_from(NAMES + ["mixed"]))
+    chain = mixed_chain(data.draw(st.integers(0, 50))) if name == "mixed" else robot(name).chain
+    rng = np.random.default_rng(data.draw(st.integers(0, 10_000)))
+    tool = np.eye(4)
+    if data.draw(st.booleans()):
+        tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
+    return chain, tool, rng
+
+
 @needs_kernel
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_tcp_jacobian_compiled_is_the_numpy_answer(data):
-    name = data.draw(st.sampled_from(NAMES + ["mixed"]))
-    chain = mixed_chain(data.draw(st.integers(0, 50))) if name == "mixed" else robot(name).chain
-    rng = np.random.default_rng(data.draw(st.integers(0, 10_000)))
+    chain, tool, rng = drawn_chain_and_tool(data)
     q = rng.uniform(-4.0, 4.0, (data.draw(st.integers(1, 30)), chain.dof))
-    tool = np.eye(4)
-    tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
-    got = batch.tcp_jacobian(chain, q, tool)
-    native.kernel = None
-    try:
-        want = batch.tcp_jacobian(chain, q, tool)
-    finally:
-        native.kernel = COMPILED
-    for g, w in zip(got, want):
+    for g, w in zip(*python_too(lambda: batch.tcp_jacobian(chain, q, tool))):
         assert g.shape == w.shape and g.strides == w.strides  # the Jacobian laid out as numpy's
         np.testing.assert_allclose(g, w, rtol=0.0, atol=1e-12)
 
@@ -92,20 +102,9 @@ def test_tcp_jacobian_compiled_is_the_numpy_answer(data):
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_tcp_jacobian_one_compiled_is_the_python_answer(data):
-    name = data.draw(st.sampled_from(NAMES + ["mixed"]))
-    chain = mixed_chain(data.draw(st.integers(0, 50))) if name == "mixed" else robot(name).chain
-    rng = np.random.default_rng(data.draw(st.integers(0, 10_000)))
+    chain, tool, rng = drawn_chain_and_tool(data)
     q = rng.uniform(-4.0, 4.0, chain.dof)
-    tool = np.eye(4)
-    if data.draw(st.booleans()):
-        tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
-    got = batch.tcp_jacobian_one(chain, q, tool)
-    native.kernel = None
-    try:
-        want = batch.tcp_jacobian_one(chain, q, tool)
-    finally:
-        native.kernel = COMPILED
-    for g, w in zip(got, want):
+    for g, w in zip(*python_too(lambda: batch.tcp_jacobian_one(chain, q, tool))):
         assert g.shape == w.shape
         np.testing.assert_allclose(g, w, rtol=0.0, atol=1e-12)
 
@@ -119,12 +118,7 @@ def test_library_robots_bit_for_bit_here():
     tool[:3, :3], tool[:3, 3] = _rotation(rng), rng.uniform(-0.3, 0.3, 3)
     chain = robot("fanuc_lrmate200id").chain
     q = rng.uniform(-3.0, 3.0, (50, 6))
-    got = batch.joint_frames(chain, q) + batch.tcp_jacobian(chain, q, tool)
-    native.kernel = None
-    try:
-        want = batch.joint_frames(chain, q) + batch.tcp_jacobian(chain, q, tool)
-    finally:
-        native.kernel = COMPILED
+    got, want = python_too(lambda: batch.joint_frames(chain, q) + batch.tcp_jacobian(chain, q, tool))
     if not all(np.array_equal(g, w) for g, w in zip(got, want)):
         pytest.skip("numpy's products here are not OpenBLAS's fused ones (compiled within 1e-12 holds)")
     for g, w in zip(got, want):
@@ -170,12 +164,7 @@ def test_ur_batch_compiled_is_the_numpy_batch(seed, hint):
     q[:5, 4] = 0.0  # wrist singular: axes 4 and 6 aligned
     poses = arm.fk_batch(q)
     poses[-1, :3, 3] += 10.0  # out of reach
-    got, got_ok = ik_ur.solve_batch(arm.ur, poses, hint)
-    native.kernel = None
-    try:
-        want, want_ok = ik_ur.solve_batch(arm.ur, poses, hint)
-    finally:
-        native.kernel = COMPILED
+    (got, got_ok), (want, want_ok) = python_too(lambda: ik_ur.solve_batch(arm.ur, poses, hint))
     assert (got_ok == want_ok).all() and not got_ok[-1].any()
     assert (np.isnan(got) == ~got_ok[:, :, None]).all()
     diff = np.remainder(got[got_ok] - want[want_ok] + np.pi, 2 * np.pi) - np.pi
