@@ -153,7 +153,8 @@ def check_path(cell, program, path: JointPath, options: CheckOptions | None = No
     issues += timed("joint_speed", motion_checks.speed_issues, robot, path, options.speed_tolerance, where)
     issues += timed("singularity", motion_checks.singularity_issues, robot, path, options.singularity, where)
     if options.collisions:  # the sampling check is made with the collision sweep and counted in its time
-        issues += timed("collision", _collision_issues, cell, program, path, options, progress, report)
+        issues += timed("collision", _collision_issues, cell, program, path, options, progress, report,
+                        {placement.model: robot})
     duration = path.duration
     report.cycle_time = duration
     if options.max_cycle_time is not None and duration > options.max_cycle_time:
@@ -189,7 +190,7 @@ def check_collisions(cell, program, path: JointPath, options: CheckOptions | Non
     return report
 
 
-def _collision_issues(cell, program, path, options, progress, report) -> list[Issue]:
+def _collision_issues(cell, program, path, options, progress, report, loaded=None) -> list[Issue]:
     from olp.sim.carry import carry_phases
     from olp.sim.sweep import sweep
     from olp.sim.world_cache import world_for
@@ -200,7 +201,7 @@ def _collision_issues(cell, program, path, options, progress, report) -> list[Is
     if sweep_options.process_partners is None:
         sweep_options = replace(sweep_options, process_partners=process_partners(cell, program))
     tools = sorted({getattr(ins, "tool", None) for ins in program.instructions} - {None})
-    with world_for(cell, program.robot, tools=tools) as world:  # kept between checks
+    with world_for(cell, program.robot, tools=tools, loaded=loaded) as world:  # kept between checks
         report.notes += world.notes
         if path.ext is not None:  # a track or positioner moves: the sampling check of olp.sim.external
             from olp.sim.external import ARM_STEP, external_collision_issues

@@ -17,9 +17,9 @@ picks; `olp.sim.partners`) without its process zone (`tcp_zone` around the TCP, 
 geometry by `olp.sim.zone`): its contacts there are the work, and its clearance there would hold
 the steps small all along a seam. Against every other body the whole tool counts.
 
-What the path alone gives (its moving frames, the motion bounds along it) and each contact's
-deepest moment are kept on the World (`World.memo`), under keys that hold everything they depend
-on: a check of the same path again reads them instead of working them out.
+What the path alone gives (its moving frames, the motion bounds along it, each phase's setup) and
+each contact's deepest moment are kept on the World (`World.memo`), under keys that hold
+everything they depend on: a check of the same path again reads them instead of working them out.
 """
 
 from __future__ import annotations

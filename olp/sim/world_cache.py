@@ -23,11 +23,12 @@ _LOCK = threading.Lock()
 
 
 @contextmanager
-def world_for(cell, robot: str | None = None, tools=None):
-    """A World of `cell` (as `World(cell, robot, tools)`), built or kept from before."""
+def world_for(cell, robot: str | None = None, tools=None, *, loaded=None):
+    """A World of `cell` (as `World(cell, robot, tools)`), built or kept from before. `loaded`:
+    robot model name -> its Robot, as the caller has just loaded it (not looked up again)."""
     from olp.sim.world import World
 
-    key = _key(cell, robot, tools)
+    key = _key(cell, robot, tools, loaded or {})
     with _LOCK:
         world = _WORLDS.pop(key, None)
     if world is None or world.client is None:
@@ -55,7 +56,7 @@ def clear() -> None:
         world.close()
 
 
-def _key(cell, robot, tools) -> tuple:
+def _key(cell, robot, tools, loaded: dict) -> tuple:
     from olp.robot.library import load_robot
 
     files = []
@@ -63,7 +64,8 @@ def _key(cell, robot, tools) -> tuple:
         if item.shape is not None and hasattr(item.shape, "file"):
             files.append(cell.mesh_path(item.shape))
     for placement in cell.robots:
-        urdf = load_robot(placement.model).urdf
+        model = loaded.get(placement.model)
+        urdf = (model if model is not None else load_robot(placement.model)).urdf
         files.append(urdf.path)
         files += [g.filename for link in urdf.links.values() for g in link.collisions if g.kind == "mesh"]
     return (cell, str(cell.folder), cell.robot(robot).name, None if tools is None else tuple(tools),
