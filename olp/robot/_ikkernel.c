@@ -699,6 +699,51 @@ done:
 
 static PyObject *opw_solve_batch(PyObject *self, PyObject *args) { return batch_call(args, 0); }
 
+/* within_turns(q, lower, upper, ok): Robot.ik_batch's limit test on the batch's answer q (N, 8, dof):
+ * ok (N, 8) stays set where every axis is within its limits as it is or a whole turn up or down
+ * (or its range spans a turn), the same comparisons as numpy's there (a NaN fails them) */
+static PyObject *within_turns(PyObject *self, PyObject *args)
+{
+    PyObject *objs[4];
+    if (!PyArg_ParseTuple(args, "OOOO", &objs[0], &objs[1], &objs[2], &objs[3]))
+        return NULL;
+    Py_buffer views[4];
+    if (get_buffers(objs, views, 4, 1) < 0)
+        return NULL;
+    PyObject *result = NULL;
+    Py_ssize_t dof = views[1].len / (Py_ssize_t)sizeof(double);
+    Py_ssize_t rows = views[3].len;
+    if (strcmp(views[0].format, "d") || strcmp(views[1].format, "d") || strcmp(views[2].format, "d") ||
+        views[3].itemsize != 1 || dof < 1 || dof > 16 || views[2].len != views[1].len ||
+        views[0].len != rows * dof * (Py_ssize_t)sizeof(double)) {
+        PyErr_SetString(PyExc_ValueError, "within_turns: float64 (N,8,dof), (dof,) twice and bool (N,8) expected");
+        goto done;
+    }
+    const double *q = views[0].buf, *lower = views[1].buf, *upper = views[2].buf;
+    unsigned char *ok = views[3].buf;
+    int spans[16];
+    for (Py_ssize_t j = 0; j < dof; j++)
+        spans[j] = upper[j] - lower[j] >= 2 * PI;
+    for (Py_ssize_t r = 0; r < rows; r++) {
+        if (!ok[r])
+            continue;
+        const double *row = q + r * dof;
+        for (Py_ssize_t j = 0; j < dof; j++) {
+            const double v = row[j], up = v + 2 * PI, down = v - 2 * PI;
+            if (!(spans[j] || (v >= lower[j] && v <= upper[j]) || (up >= lower[j] && up <= upper[j]) ||
+                  (down >= lower[j] && down <= upper[j]))) {
+                ok[r] = 0;
+                break;
+            }
+        }
+    }
+    result = Py_None;
+    Py_INCREF(result);
+done:
+    release_buffers(views, 4);
+    return result;
+}
+
 /* -- the UR closed form (ik_ur.solve) -------------------------------------------------------------- */
 
 static double dot3(const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
@@ -1606,6 +1651,8 @@ static PyMethodDef methods[] = {
      "ur_base(kernel, matrix, hint): ik_ur.solve's joints with their shoulder and elbow bits (-1: unsure), or None."},
     {"turns", turns, METH_VARARGS,
      "turns(kernel, rows, codes, near, sort): turns_of_each and the nearest-first order, or None."},
+    {"within_turns", within_turns, METH_VARARGS,
+     "within_turns(q, lower, upper, ok): Robot.ik_batch's limit test, clearing ok where it fails."},
     {"ur_solve_batch", ur_solve_batch, METH_VARARGS,
      "ur_solve_batch(kernel, matrices, hints, out, ok): ik_ur.solve_batch into out and ok."},
     {"tcp_jacobian", tcp_jacobian, METH_VARARGS,

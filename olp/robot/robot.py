@@ -436,6 +436,12 @@ class Robot:
             q, ok = ik_ur.solve_batch(self.ur, poses)
         else:
             raise ValueError(f"{self.name} has no closed-form IK ({self.not_closed_form_reason}); use ik()")
+        kernel = native.kernel
+        if kernel is not None and q.ndim == 3:  # the same test, compiled
+            ok = np.ascontiguousarray(ok)
+            kernel.within_turns(np.ascontiguousarray(q), np.ascontiguousarray(self.lower, dtype=float),
+                                np.ascontiguousarray(self.upper, dtype=float), ok)
+            return q, ok
         turns_ok = (self.upper - self.lower >= 2 * np.pi) | (
             ((q >= self.lower) & (q <= self.upper))
             | ((q + 2 * np.pi >= self.lower) & (q + 2 * np.pi <= self.upper))

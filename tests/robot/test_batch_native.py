@@ -169,3 +169,29 @@ def test_ur_batch_compiled_is_the_numpy_batch(seed, hint):
     assert (np.isnan(got) == ~got_ok[:, :, None]).all()
     diff = np.remainder(got[got_ok] - want[want_ok] + np.pi, 2 * np.pi) - np.pi
     assert np.abs(diff).max() < 1e-9
+
+
+@needs_kernel
+@pytest.mark.parametrize("name", ["abb_irb120", "kuka_kr6_r900_sixx", "ur5e"])
+def test_ik_batch_limit_test_compiled_is_numpy(name):
+    """Robot.ik_batch's turns-within-limits test, compiled, on the answers of poses in and out of
+    reach, and on joints exactly at a limit, a whole turn beyond it, just outside and NaN."""
+    arm = robot(name)
+    rng = np.random.default_rng(5)
+    poses = arm.fk_batch(rng.uniform(-4.0, 4.0, (60, arm.dof)))
+    poses[::7, :3, 3] += 5.0
+    (q, ok), (q_py, ok_py) = python_too(lambda: arm.ik_batch(poses))
+    assert ok.tolist() == ok_py.tolist()
+    lower, upper = arm.lower, arm.upper
+    edge = np.stack([lower, upper, lower - 2 * np.pi, upper + 2 * np.pi, np.nextafter(lower, -9.0),
+                     np.nextafter(upper, 9.0), lower + 2 * np.pi, np.full(arm.dof, np.nan)])  # (8, dof)
+    q = np.repeat(edge[None], arm.dof, 0)
+    for j in range(arm.dof):  # sample j: only axis j at the edge values, the others mid-range
+        others = [k for k in range(arm.dof) if k != j]
+        q[j][:, others] = 0.5 * (lower[others] + upper[others])
+    ok = np.ones(q.shape[:2], dtype=bool)
+    COMPILED.within_turns(q, lower, upper, ok)
+    span = upper - lower >= 2 * np.pi
+    want = np.all(span | ((q >= lower) & (q <= upper)) | ((q + 2 * np.pi >= lower) & (q + 2 * np.pi <= upper))
+                  | ((q - 2 * np.pi >= lower) & (q - 2 * np.pi <= upper)), axis=-1)
+    assert ok.tolist() == want.tolist()
