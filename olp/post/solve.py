@@ -468,9 +468,9 @@ def _walk(order, joints, solved, found, codes, chained, start, solve_rows, first
 
 def _trajectory_seeds(trajectory, program, dof: int) -> dict[tuple[int, int], tuple[np.ndarray, int]]:
     """(instruction, slot) -> (joints, branch code or ANY) the planner took there
-    (`Trajectory.solutions`). Moves it has no slots of but a last target (`target_joints`: the
-    external-axes planner records only these) give that, without a code; a trajectory without
-    either (another planner's) the last joint sample of each instruction."""
+    (`Trajectory.solutions`; olp's planners, the external-axes one included, record every slot).
+    Moves it has no slots of but a last target (`target_joints`, from another planner) give that,
+    without a code; a trajectory without either the last joint sample of each instruction."""
     taken = getattr(trajectory, "target_joints", None) or {}
     planned = getattr(trajectory, "solutions", None) or {}
     if not taken and not planned:
