@@ -180,6 +180,7 @@ class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
         self._contacts_version: int | None = None
         self._plan_sweep: Task | None = None  # the collision sweep of the last plan, in the background
         self._lit: tuple = ((), ())  # bodies drawn red now: (issue bodies, links)
+        self._tree_lit: tuple = ((), ())  # the body picked in the cell tree: lit while no contact is
         # the teach pendant (issue 8) comes in through add_dock(), as a window of its own
         self._sized = False
         self._fit_on_plan = True
@@ -617,9 +618,13 @@ class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
         """An item picked in the tree: highlighted in 3D (a point: its first line is selected)."""
         self.view.select_frame(name if kind == "frame" else None)
         if kind in ("robot", "tool", "part", "mechanism"):
-            self._lit = ((name,), ())
+            self._lit = self._tree_lit = ((name,), ())
             self.view.set_issues([], *self._lit)
-        elif kind == "point":
+            return
+        if self._tree_lit != ((), ()):  # a frame or point picked: the body picked before goes out
+            self._tree_lit = ((), ())
+            self._show_contacts(self.simulation.playback.time)
+        if kind == "point":
             users = self.doc.program.users_of(name) if self.doc is not None else []
             if users:
                 self.holder.select(users[0])
@@ -1149,6 +1154,8 @@ class MainWindow(DocumentFiles, WindowLayout, QtWidgets.QMainWindow):
         as it was checked); a look-up in a short list per frame, no collision query."""
         contacts = self._lights()
         lit = contacts.at(time) if contacts else ((), ())
+        if lit == ((), ()):  # no contact now: the tree's pick stays lit (a late sweep or seek cleared it)
+            lit = self._tree_lit
         if lit != self._lit and self.view.bodies is not None and (lit != ((), ()) or self._lit[0]):
             self._lit = lit
             self.view.bodies.highlight(*lit)

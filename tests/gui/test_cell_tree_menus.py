@@ -71,7 +71,13 @@ def test_tree_lists_the_cell_hides_and_renames(make_window, cell_copy, shot, qtb
     tree.select("tool", "torch")
     settle(qtbot)
     assert window.view.bodies.is_highlighted("torch")
+    # a contact refresh with no contact now (a plan sweep ending late, a seek) keeps the pick lit
+    window._show_contacts(window.simulation.playback.time)
+    assert window.view.bodies.is_highlighted("torch")
     shot(window, "g1_cell_tree")
+    tree.select("frame", "table")  # a frame picked: the tool goes out
+    settle(qtbot)
+    assert not window.view.bodies.is_highlighted("torch")
 
 
 def test_edit_pose_of_a_frame_moves_its_points(make_window, cell_copy, qtbot):
