@@ -191,24 +191,13 @@ class Robot:
         return frames, centre
 
     def branch(self, q) -> Branch:
-        """The solution family of q (for OPW arms: the vendors' definitions, A3 relative to stretched)."""
-        q = np.asarray(q, dtype=float)
-        frames, centre = self._arm_points(q)
-        axis1 = frames[0][:3, :3] @ self.chain.joints[0].axis
-        forward = axis_rotation_vec(axis1, q[0], self._forward_at_zero)
-        back = float(forward @ (centre - frames[0][:3, 3])) < 0.0
-        wrist_flip = wrist_flipped(self.to_controller_deg(q)[4]) if self.dof >= 5 else False
-        if self.opw is not None:
-            v = -self.opw.s3 * q[2]
-            up = ik_opw._wrap(v - self.opw.elbow_stretched) < 0.0
-        else:
-            shoulder, elbow = frames[1][:3, 3], frames[2][:3, 3]
-            side = np.cross(axis1 / np.linalg.norm(axis1), forward * (-1.0 if back else 1.0))
-            up = float(np.cross(centre - shoulder, elbow - shoulder) @ side) < 0.0
-        return Branch("back" if back else "front", "up" if up else "down", "flip" if wrist_flip else "noflip")
+        """The solution family of q (for OPW arms: the vendors' definitions, A3 relative to stretched);
+        `branch_codes` of one row."""
+        return _BRANCHES[int(self.branch_codes(q)[0])]
 
     def branch_codes(self, q) -> np.ndarray:
-        """`branch(q).code` of every row of joints (N, dof), in one batch (int array (N,))."""
+        """The configuration code (`Branch.code`) of every row of joints (N, dof), in one batch (int
+        array (N,)): shoulder back 4, elbow down 2, wrist flipped 1."""
         q = np.asarray(q, dtype=float).reshape(-1, self.dof)
         origins, axes, flange = joint_frames(self.chain, q)
         if self.opw is not None:
