@@ -1,4 +1,4 @@
-"""olp's rest-to-rest parametrisation on toppra's seidel solver (olp.motion.timing._rest_to_rest)
+"""olp's rest-to-rest parametrisation on toppra's seidel solver (olp.motion.topp.rest_to_rest)
 gives toppra's own TOPPRA.compute_parameterization(0, 0) numbers, to the bit, on the chains of a
 small blended program."""
 
@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 import olp.motion.timing as timing
+import olp.motion.topp as topp
 from olp.motion import plan_instructions
 from olp.program import Circ, Lin
 
@@ -23,22 +24,22 @@ def _toppra_own(path, grid, limits, robot):
             ParameterizationAlgorithm.__init__(self, constraints, geometric, gridpoints=gridpoints)
             self.solver_wrapper = seidelWrapper(self.constraints, self.path, self.gridpoints, solve_lp1d=True)
 
-    geometric = timing._Path(path.spline, path.length)
-    algo = Toppra(timing._constraints(geometric, grid, limits, robot), geometric, np.array(grid, dtype=float))
+    geometric = topp.GeometricPath(path.spline, path.length)
+    algo = Toppra(topp.constraints(geometric, grid, limits, robot), geometric, np.array(grid, dtype=float))
     return algo, algo.compute_parameterization(0.0, 0.0)[1]
 
 
 def test_rest_to_rest_is_toppras_own_parametrisation(kr6, monkeypatch):
     compared = []
-    ours = timing._toppra
+    ours = topp.parametrise
 
     def both(path, grid, limits, robot):
         algo, theirs = _toppra_own(path, grid, limits, robot)
-        mine = timing._rest_to_rest(algo.solver_wrapper)
+        mine = topp.rest_to_rest(algo.solver_wrapper)
         compared.append(theirs is not None and mine is not None and np.array_equal(theirs, mine))
         return ours(path, grid, limits, robot)
 
-    monkeypatch.setattr(timing, "_toppra", both)
+    monkeypatch.setattr(timing, "parametrise", both)
     q = nominal("kuka_kr6_r900_sixx")
     moves = [Lin(offset_target(kr6, q, dx=0.1), speed=0.3, zone=0.02),
              Circ(offset_target(kr6, q, dx=0.15, dy=0.05), offset_target(kr6, q, dx=0.1, dy=0.1),
