@@ -1,20 +1,19 @@
 """Lead-through (hand-guiding): the operator pushes the TCP and the robot yields (issue 9).
 
-An admittance law per Cartesian direction turns the user's wrench at the TCP (force N, torque
-N m, world axes) into a twist (m/s, rad/s, world axes, at the TCP):
+An admittance law per Cartesian direction (`olp.controller.admittance`) turns the user's wrench
+at the TCP (force N, torque N m, world axes) into a twist (m/s, rad/s, world axes, at the TCP):
 
     M dv/dt + D v + K x = P w        (M, D, K diagonal 6-vectors, x the offset from the anchor)
 
-integrated semi-implicitly every control cycle. P projects onto the directions the mode allows
-(free, translation, rotation, one axis, a plane, floating); the other directions are held at the
-pose the guiding started from (a small closed-loop correction, so the TCP does not creep off the
-axis through the linearisation). The twist goes to joint velocities through the Jacobian with
-damped least squares; near a singularity (small singular value) the damping grows and the speed
-is scaled down. Each step is then scaled so no joint passes its software limit and neither the
-TCP nor the flange exceeds the T1 speed, and the controller's `MotionGuard` refuses any step
-deeper into a singularity or a collision margin: the robot stops there (the user can pull it back
-out). With no wrench the velocity decays through the damping and is then exactly zero: the arm
-is gravity-compensated and passive, it stays where it was released.
+integrated every control cycle; P keeps the directions the mode allows (free, translation,
+rotation, one axis, a plane, floating), the others are held at the pose the guiding started
+from. The twist goes to joint velocities by damped least squares, slowed down near a
+singularity, and each step is scaled so no joint passes its software limit and neither the TCP
+nor the flange exceeds the T1 speed (`olp.controller.guided_step`); the controller's
+`MotionGuard` refuses any step deeper into a singularity or a collision margin: the robot stops
+there (the user can pull it back out). With no wrench the velocity decays through the damping
+and is then exactly zero: the arm is gravity-compensated and passive, it stays where it was
+released.
 
     lt = LeadThrough(ctl, mode="axis", axis=(1, 0, 0), frame="world")
     lt.apply_wrench((20, 0, 0), (0, 0, 0), 1.0)     # push 20 N along x for 1 s, then let go
@@ -34,39 +33,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from olp.controller.jog_values import CAP_MARGIN, CYCLE
+from olp.controller import admittance, guided_step
+from olp.controller.admittance import DEFAULT_DAMPING, DEFAULT_FLOATING_STIFFNESS, DEFAULT_MASS, MODES, REST_TWIST
+from olp.controller.jog_values import CYCLE
 from olp.controller.state import Mode
-from olp.geometry import matrix_to_rotvec
 
-MODES = ("free", "translation", "rotation", "axis", "plane", "floating")
+__all__ = ["BRAKING", "DEFAULT_DAMPING", "DEFAULT_FLOATING_STIFFNESS", "DEFAULT_MASS", "FRAMES", "LeadThrough",
+           "MODES", "StepResult"]
+
 FRAMES = ("world", "robot", "base", "tool")
-DEFAULT_MASS = (10.0, 10.0, 10.0, 0.2, 0.2, 0.2)  # kg, kg m^2
-DEFAULT_DAMPING = (100.0, 100.0, 100.0, 2.0, 2.0, 2.0)  # N s/m, N m s/rad
-DEFAULT_FLOATING_STIFFNESS = (2000.0, 2000.0, 2000.0, 50.0, 50.0, 50.0)  # N/m, N m/rad
-HOLD_GAIN = 20.0  # 1/s: how fast the held directions are pulled back to the anchor
-REST_TWIST = 1e-6  # m/s (rad/s) under which a released arm is at rest
-REST_OFFSET = 1e-9  # m (rad) of held-direction error ignored at rest
-SINGULAR_SIGMA = 0.05  # smallest singular value under which damping and slow-down begin
-MAX_DAMPING = 0.05  # lambda at a singularity (damped least squares)
-MIN_SCALE = 0.05  # speed scale at a singularity
 # deceleration of a guided TCP when a stop brakes it (m/s^2, rad/s^2): STOP 2 the path
 # acceleration programs have by default, STOP 1 harder (the brake factor scales both)
 BRAKING = {1: (5.0, 20.0), 2: (2.0, 8.0)}
-
-
-def _vec6(value, name) -> np.ndarray:
-    v = np.broadcast_to(np.asarray(value, dtype=float), (6,)).copy()
-    if not np.all(np.isfinite(v)) or np.any(v < 0):
-        raise ValueError(f"{name} must be six non-negative numbers")
-    return v
-
-
-def _unit(v, name) -> np.ndarray:
-    v = np.asarray(v, dtype=float).reshape(3)
-    n = float(np.linalg.norm(v))
-    if not n > 1e-12:
-        raise ValueError(f"{name} must be a non-zero 3-vector")
-    return v / n
 
 
 @dataclass(frozen=True)
@@ -88,18 +66,13 @@ class LeadThrough:
     def __init__(self, controller, mode: str = "free", *, mass=DEFAULT_MASS, damping=DEFAULT_DAMPING,
                  stiffness=None, axis=(1.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), frame: str = "world") -> None:
         self.ctl = controller
-        self.mass = _vec6(mass, "mass")
-        if np.any(self.mass <= 0):
-            raise ValueError("mass must be positive")
-        self.damping = _vec6(damping, "damping")
-        self.stiffness = _vec6(DEFAULT_FLOATING_STIFFNESS if stiffness is None and mode == "floating"
-                               else (0.0 if stiffness is None else stiffness), "stiffness")
+        self.mass, self.damping, self.stiffness = admittance.gains(mass, damping, stiffness, mode)
         self.force = np.zeros(3)
         self.torque = np.zeros(3)
         self.twist = np.zeros(6)
         self.anchor: np.ndarray | None = None  # TCP pose (world 4x4) the guiding started from
         self.stopped_by = None  # the last Verdict that stopped the motion
-        self._looked = None
+        self._checks = guided_step.StepCheck()  # the guard's verdicts, where the arm stands kept
         self._refused: str | None = None  # the refusal last posted
         self._last_q: np.ndarray | None = None  # the joints the last cycle left the robot at
         self._last = None  # (tool, base) of the last cycle
@@ -124,16 +97,16 @@ class LeadThrough:
             raise ValueError(f"frame must be one of {FRAMES}, not {frame!r}")
         self.mode, self.frame = mode, frame
         if axis is not None:
-            self.axis = _unit(axis, "axis")
+            self.axis = admittance.unit(axis, "axis")
         if normal is not None:
-            self.normal = _unit(normal, "normal")
+            self.normal = admittance.unit(normal, "normal")
         self.twist = np.zeros(6)
         self.anchor = None
         self._settled = False
 
     def set_stiffness(self, stiffness) -> None:
         """The floating springs (N/m, N m/rad per direction of `frame`); zero floats freely."""
-        self.stiffness = _vec6(stiffness, "stiffness")
+        self.stiffness = admittance.vec6(stiffness, "stiffness")
         self._settled = False
 
     def frame_rotation(self) -> np.ndarray:
@@ -149,20 +122,7 @@ class LeadThrough:
 
     def projection(self) -> np.ndarray:
         """6x6 projection onto the twist directions the mode lets move (world axes)."""
-        p = np.zeros((6, 6))
-        if self.mode in ("free", "floating"):
-            return np.eye(6)
-        if self.mode == "translation":
-            p[:3, :3] = np.eye(3)
-        elif self.mode == "rotation":
-            p[3:, 3:] = np.eye(3)
-        elif self.mode == "axis":
-            d = self.frame_rotation() @ self.axis
-            p[:3, :3] = np.outer(d, d)
-        elif self.mode == "plane":
-            n = self.frame_rotation() @ self.normal
-            p[:3, :3] = np.eye(3) - np.outer(n, n)
-        return p
+        return admittance.projection(self.mode, self.frame_rotation, self.axis, self.normal)
 
     # -- the user ------------------------------------------------------------------------------
 
@@ -270,11 +230,7 @@ class LeadThrough:
     def _brake_cycle(self) -> None:
         """One cycle of a stop: the twist's speed and turn rate each come down by their
         deceleration, and the arm moves on as it glides (limits, speed cap and guard still apply)."""
-        dt = self.ctl.dt
-        linear, angular = self._braking
-        for part, rate in ((slice(0, 3), linear), (slice(3, 6), angular)):
-            size = float(np.linalg.norm(self.twist[part]))
-            self.twist[part] *= max(size - rate * dt, 0.0) / size if size > 0.0 else 0.0
+        admittance.decelerate(self.twist, *self._braking, self.ctl.dt)
         if self.at_rest:
             self.twist = np.zeros(6)
             self._braking = None
@@ -297,44 +253,28 @@ class LeadThrough:
         if self.anchor is None:
             self.anchor = tcp.copy()
             ctl.ensure_world()
-            self._looked = None
+            self._checks.looked = None
         proj = self.projection()
-        offset = np.concatenate([tcp[:3, 3] - self.anchor[:3, 3],
-                                 matrix_to_rotvec(tcp[:3, :3] @ self.anchor[:3, :3].T)])
+        offset = admittance.offset(tcp, self.anchor)
         wrench = proj @ np.concatenate([self.force, self.torque])
-        spring = self._spring(offset) if self.mode == "floating" else np.zeros(6)
-        # semi-implicit Euler of M dv/dt = w - K x - D v
-        v = (self.mass * self.twist + dt * (wrench - spring)) / (self.mass + dt * self.damping)
-        v = proj @ v
-        if not np.any(wrench) and not np.any(np.abs(spring) > 1e-9) and not np.any(np.abs(v) > REST_TWIST):
-            v = np.zeros(6)
-        self.twist = v
-        hold = np.eye(6) - proj
-        correction = -HOLD_GAIN * (hold @ offset)
-        if not np.any(np.abs(hold @ offset) > REST_OFFSET):
-            correction = np.zeros(6)
-        command = v + correction
+        pull = (admittance.spring(self.stiffness, self.frame_rotation(), offset) if self.mode == "floating"
+                else np.zeros(6))
+        self.twist = admittance.velocity(self.twist, wrench, pull, proj, self.mass, self.damping, dt)
+        command = self.twist + admittance.hold(proj, offset)
         self._last_q, self._last = q, (ctl.tool, ctl.base)
         if not np.any(command):
             self._settled = not np.any(wrench)
             return StepResult(False)
-        dq, sing_scale = self._joint_velocity(q, tcp, command)
-        step = dq * dt * sing_scale
-        scale = sing_scale
-        limit_scale, blocking_axis = self._limit_scale(q, step)
-        step = step * limit_scale
-        q_next = q + step
-        speed_scale = self._speed_scale(q, q_next)
-        if speed_scale < 1.0:
-            step = step * speed_scale
-            q_next = q + step
-            self.twist = self.twist * speed_scale  # the virtual velocity saturates at the cap
-        scale *= limit_scale * min(speed_scale, 1.0)
-        verdict = self._check(q, q_next)
-        if verdict is None and blocking_axis is not None:
-            i, upper = blocking_axis
+        taken = guided_step.joint_step(ctl.robot, ctl.base_matrix, q, tcp, command, dt, ctl.guard.options.joint_margin,
+                                       ctl.monitored_points, ctl.safety.speed_limit)
+        if taken.saturation < 1.0:
+            self.twist = self.twist * taken.saturation  # the virtual velocity saturates at the cap
+        q_next, scale = taken.q_next, taken.scale
+        verdict = self._checks.verdict(ctl.guard, q, q_next)
+        if verdict is None and taken.blocking is not None:
+            i, upper = taken.blocking
             verdict = ctl.guard.limit_verdict(i, upper=upper)
-            moved = self._commit(q_next) if np.any(step) else False
+            moved = self._commit(q_next) if np.any(taken.step) else False
             self._stop(verdict)
             return StepResult(moved, verdict, scale)
         if verdict is not None:
@@ -344,14 +284,6 @@ class LeadThrough:
         if moved:
             self.stopped_by = None
         return StepResult(moved, None, scale)
-
-    def _spring(self, offset) -> np.ndarray:
-        """The floating springs' pull (world axes) for an offset from the anchor; the stiffness
-        is per direction of the chosen frame."""
-        r = self.frame_rotation()
-        local = np.concatenate([r.T @ offset[:3], r.T @ offset[3:]])
-        pull = self.stiffness * local
-        return np.concatenate([r @ pull[:3], r @ pull[3:]])
 
     def _commit(self, q_next) -> bool:
         moved = self.ctl.command_joints(q_next)
@@ -367,60 +299,3 @@ class LeadThrough:
         if self.stopped_by is None or self.stopped_by.text != verdict.text:
             self.ctl.post(verdict.code, verdict.text, "warning")
         self.stopped_by = verdict
-
-    def _joint_velocity(self, q, tcp, twist) -> tuple[np.ndarray, float]:
-        """Joint velocities for a TCP twist (world), by damped least squares, and the speed scale
-        near singularities."""
-        ctl = self.ctl
-        base = ctl.base_matrix  # on its track's carriage where the track stands
-        rb = base[:3, :3]
-        v, w = rb.T @ twist[:3], rb.T @ twist[3:]
-        flange = ctl.robot.fk_matrix(q)
-        lever = rb.T @ (tcp[:3, 3] - base[:3, 3]) - flange[:3, 3]
-        xi = np.concatenate([v - np.cross(w, lever), w])  # the flange's twist, robot base axes
-        jac = ctl.robot.jacobian(q)
-        sigma = np.linalg.svd(jac, compute_uv=False)
-        smallest = float(sigma[-1]) if len(sigma) >= 6 else 0.0
-        ratio = min(smallest / SINGULAR_SIGMA, 1.0)
-        lam2 = (1.0 - ratio ** 2) * MAX_DAMPING ** 2
-        dq = jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(6), xi)
-        return dq, max(ratio, MIN_SCALE)
-
-    def _limit_scale(self, q, step) -> tuple[float, tuple[int, bool] | None]:
-        """The fraction of `step` that keeps every joint inside its software limits, and the
-        (axis, at the upper limit) that would cross first."""
-        robot, margin = self.ctl.robot, self.ctl.guard.options.joint_margin
-        lo, hi = robot.lower + margin, robot.upper - margin
-        scale, axis = 1.0, None
-        for i, s in enumerate(step):
-            if s > 0 and q[i] + s > hi[i]:
-                room = max(hi[i] - q[i], 0.0)
-            elif s < 0 and q[i] + s < lo[i]:
-                room = max(q[i] - lo[i], 0.0)
-            else:
-                continue
-            f = room / abs(s)
-            if f < scale:
-                scale, axis = f, (i, bool(s > 0))
-        return scale, axis
-
-    def _speed_scale(self, q, q_next) -> float:
-        """Fraction of the step that keeps the monitored points (TCP, flange) under the T1 cap."""
-        cap = self.ctl.safety.speed_limit
-        if cap is None:
-            return 1.0
-        points = self.ctl.monitored_points
-        moved = float(np.linalg.norm(points(q_next) - points(q), axis=1).max())
-        allowed = CAP_MARGIN * cap * self.ctl.dt
-        return 1.0 if moved <= allowed else allowed / moved
-
-    def _check(self, q, q_next):
-        """The guard's verdict on going from q to q_next (singularities, collisions)."""
-        guard = self.ctl.guard
-        if self._looked is None or not np.array_equal(self._looked.q, q):
-            self._looked = guard.assess(q, singular=True)
-        after = guard.assess(q_next, singular=True)
-        verdict = guard.verdict(self._looked, after)
-        if verdict is None:
-            self._looked = after
-        return verdict
