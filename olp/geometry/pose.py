@@ -154,14 +154,23 @@ class Pose:
     @property
     def rotation(self) -> np.ndarray:
         """3x3 rotation matrix (a new array)."""
-        return rot.quat_to_matrix(self.q)
+        return self._matrix()[:3, :3].copy()
 
     @property
     def matrix(self) -> np.ndarray:
         """4x4 homogeneous transform (a new array)."""
-        T = np.eye(4)
-        T[:3, :3] = self.rotation
-        T[:3, 3] = self.position
+        return self._matrix().copy()
+
+    def _matrix(self) -> np.ndarray:
+        """The 4x4 transform, made once per pose (the pose is immutable) and kept read-only; not
+        a field, so equality, hashing and `dataclasses.replace` do not see it."""
+        T = self.__dict__.get("_matrix_cache")
+        if T is None:
+            T = np.eye(4)
+            T[:3, :3] = rot.quat_to_matrix(self.q)
+            T[:3, 3] = self.position
+            T.flags.writeable = False
+            object.__setattr__(self, "_matrix_cache", T)
         return T
 
     # -- algebra ------------------------------------------------------------------------------

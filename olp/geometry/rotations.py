@@ -24,6 +24,8 @@ Every function accepts leading batch dimensions: angles of shape (...) give matr
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = [
@@ -254,6 +256,8 @@ def quat_multiply(q1, q2) -> np.ndarray:
 def quat_to_matrix(q) -> np.ndarray:
     """Rotation matrix of q, shape (..., 4) -> (..., 3, 3). q need not be unit length."""
     q = _as_quats(q)
+    if q.shape == (4,):  # one quaternion: the same operations in floats
+        return np.array(_quat_matrix_rows(*q.tolist()))
     n2 = np.sum(q * q, axis=-1)
     if not np.all(np.isfinite(n2)) or np.any(n2 == 0):
         raise ValueError("cannot convert a zero or non-finite quaternion")
@@ -267,6 +271,17 @@ def quat_to_matrix(q) -> np.ndarray:
         ],
         axis=-1,
     ).reshape(q.shape[:-1] + (3, 3))  # fmt: skip
+
+
+def _quat_matrix_rows(w: float, x: float, y: float, z: float) -> list[list[float]]:
+    """quat_to_matrix of one quaternion in floats (numpy's sum of the squares runs from 0 in order)."""
+    n2 = 0.0 + w * w + x * x + y * y + z * z
+    if not math.isfinite(n2) or n2 == 0:
+        raise ValueError("cannot convert a zero or non-finite quaternion")
+    s = 2.0 / n2
+    return [[1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)],
+            [s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x)],
+            [s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)]]
 
 
 def matrix_to_quat(R) -> np.ndarray:

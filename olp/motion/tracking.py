@@ -24,6 +24,7 @@ from olp.motion.errors import (
     NoIkSolution,
     SingularityOnPath,
 )
+from olp.robot import native
 from olp.robot.batch import singularity_measures, tcp_jacobian, tcp_jacobian_one
 
 NEWTON_TOL = 1e-10  # m and rad: the accuracy the closed form gives, so both routes agree
@@ -71,20 +72,29 @@ def follow_path(robot, tcp, tool, q_start, u, *, wrist=None, checks: PathChecks 
 
 def _follow_closed_form(robot, flange, q_start):
     sols, _ = robot.ik_batch(flange)  # (N, 8, n), wrapped; NaN where out of reach
+    kernel = native.kernel
+    if kernel is not None and sols.ndim == 3 and sols.shape[1] == 8 and 0 < len(sols) and sols.shape[2] < 8:
+        q = np.empty((len(sols), sols.shape[2]))  # the same numbers, compiled (tests/motion/test_tracking_native.py)
+        b, lost, flip = kernel.follow_track(np.ascontiguousarray(sols), np.ascontiguousarray(q_start, dtype=float), q)
+        if b < 0:
+            return _out_of_reach(flange, q_start)
+        return q, _track_problems(robot, sols, q, q_start, b, lost, flip)
+    return _track(robot, sols, q_start)
+
+
+def _track(robot, sols, q_start):
+    """The joints along the branch of the batch IK's answers `sols` nearest the start, and the
+    problems: `follow_track` of the compiled kernel in numpy (its reference)."""
     reach = ~np.isnan(sols[..., 0])
     start = np.where(reach[0], np.linalg.norm(_wrap(sols[0] - q_start), axis=1), np.inf)
     if not np.isfinite(start).any():
-        return np.repeat(q_start[None], len(flange), 0), [(0, 0, NoIkSolution("the start pose is out of reach"))]
+        return _out_of_reach(sols, q_start)
     b = int(np.argmin(start))
     track = sols[:, b]
-    problems = []
     lost = np.flatnonzero(~reach[:, b])
-    if lost.size:
-        i = int(lost[0])
-        others = reach[i].any()
-        message = ("the path leaves the workspace of the start configuration" if others
-                   else "the path leaves the robot's reach")
-        problems.append((i, 0, NoIkSolution(message, hint="move the points closer or use PTP")))
+    lost = int(lost[0]) if lost.size else -1
+    if lost >= 0:
+        i = lost
         track = np.where(reach[:, b, None], track, np.nan)
         track[i:] = track[i - 1] if i > 0 else q_start
     steps = _wrap(np.diff(np.vstack([q_start, track]), axis=0))
@@ -96,13 +106,31 @@ def _follow_closed_form(robot, flange, q_start):
     own = np.linalg.norm(q - prev, axis=1)
     other = np.delete(dist, b, axis=1).min(axis=1)
     flips = np.flatnonzero(other < own - 1e-9)
-    if flips.size:
-        i = int(flips[0])
-        b2 = int(np.argmin(dist[i]))
+    return q, _track_problems(robot, sols, q, q_start, b, lost, int(flips[0]) if flips.size else -1)
+
+
+def _out_of_reach(samples, q_start):
+    return np.repeat(q_start[None], len(samples), 0), [(0, 0, NoIkSolution("the start pose is out of reach"))]
+
+
+def _track_problems(robot, sols, q, q_start, b: int, lost: int, flip: int) -> list:
+    """The problems of a track on branch b: the first sample off it (`lost`), the first where
+    another branch is nearer the sample before (`flip`); -1 where there is none."""
+    problems = []
+    if lost >= 0:
+        others = (~np.isnan(sols[lost, :, 0])).any()
+        message = ("the path leaves the workspace of the start configuration" if others
+                   else "the path leaves the robot's reach")
+        problems.append((lost, 0, NoIkSolution(message, hint="move the points closer or use PTP")))
+    if flip >= 0:
+        i = flip
+        prev = q[i - 1] if i > 0 else q_start
+        dist = np.where(~np.isnan(sols[i, :, 0]), np.linalg.norm(_wrap(sols[i] - prev), axis=1), np.inf)
+        b2 = int(np.argmin(dist))
         message = (f"the nearest solution changes configuration from {_describe(robot, q[i])} "
                    f"to {_describe(robot, sols[i, b2])}")
         problems.append((i, 3, ConfigurationChange(message, hint="a LIN or CIRC keeps its configuration; use PTP")))
-    return q, problems
+    return problems
 
 
 def _describe(robot, q) -> str:

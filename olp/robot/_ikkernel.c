@@ -1635,6 +1635,100 @@ done:
     return result;
 }
 
+/* -- following a path on one branch (olp.motion.tracking._follow_closed_form) ------------------------ */
+
+/* numpy's 2-norm over a row of fewer than 8 numbers: the squares summed from +0 in order */
+static double row_norm(const double *a, const double *b, Py_ssize_t dof, int wrapped)
+{
+    double s = 0.0;
+    for (Py_ssize_t j = 0; j < dof; j++) {
+        const double d = wrapped ? wrap(a[j] - b[j]) : a[j] - b[j];
+        s += d * d;
+    }
+    return sqrt(s);
+}
+
+/* follow_track(sols, q_start, q): _follow_closed_form's numpy after the batch IK, sample by sample.
+ * sols (N, 8, dof) (NaN where out of reach), q_start (dof,), q (N, dof) written. Returns (b, lost, flip):
+ * the branch nearest the start (-1: the start is out of reach, q untouched), the first sample off that
+ * branch and the first where another branch is nearer the sample before than the path's step (-1:
+ * none). The same operations as the numpy code: steps wrapped, summed up in order from q_start's
+ * sample, norms over rows of squares from +0 (dof < 8, so numpy sums them in order too). */
+static PyObject *follow_track(PyObject *self, PyObject *args)
+{
+    PyObject *objs[3];
+    if (!PyArg_ParseTuple(args, "OOO", &objs[0], &objs[1], &objs[2]))
+        return NULL;
+    Py_buffer views[3];
+    if (get_buffers(objs, views, 3, 1) < 0)
+        return NULL;
+    PyObject *result = NULL;
+    const Py_ssize_t d = sizeof(double);
+    const Py_ssize_t dof = views[1].len / d;
+    const Py_ssize_t n = dof > 0 ? views[2].len / (dof * d) : 0;
+    if (strcmp(views[0].format, "d") || strcmp(views[1].format, "d") || strcmp(views[2].format, "d") || dof < 1 ||
+        dof > 7 || n < 1 || views[2].len != n * dof * d || views[0].len != n * 8 * dof * d) {
+        PyErr_SetString(PyExc_ValueError, "follow_track: float64 (N,8,dof), (dof,), (N,dof) expected, dof < 8");
+        goto done;
+    }
+    const double *sols = views[0].buf, *q0 = views[1].buf;
+    double *q = views[2].buf;
+    Py_ssize_t b = -1, lost = -1, flip = -1;
+    /* np.argmin of the start distances (inf where out of reach; the first NaN wins, as numpy's) */
+    double best = 0.0;
+    int finite = 0;
+    for (Py_ssize_t j = 0; j < 8; j++) {
+        const double *row = sols + j * dof;
+        const double v = isnan(row[0]) ? INFINITY : row_norm(row, q0, dof, 1);
+        finite |= isfinite(v);
+        if (b < 0 || (!isnan(best) && (isnan(v) || v < best))) {
+            b = j;
+            best = v;
+        }
+    }
+    if (!finite) {
+        result = Py_BuildValue("nnn", (Py_ssize_t)-1, (Py_ssize_t)-1, (Py_ssize_t)-1);
+        goto done;
+    }
+    double sum[8] = {0}, track_prev[8], track[8];
+    memcpy(track_prev, q0, dof * d);
+    for (Py_ssize_t k = 0; k < n; k++) {
+        const double *row = sols + (k * 8 + b) * dof;
+        if (lost < 0 && isnan(row[0]))
+            lost = k;
+        if (lost < 0)
+            memcpy(track, row, dof * d);
+        else if (k == lost)
+            memcpy(track, track_prev, dof * d); /* from here on the last sample on the branch (or the start) */
+        const double *prev = k ? q + (k - 1) * dof : q0;
+        double *out = q + k * dof;
+        for (Py_ssize_t j = 0; j < dof; j++) {
+            const double step = wrap(track[j] - track_prev[j]);
+            sum[j] = k ? sum[j] + step : step; /* np.cumsum */
+            out[j] = q0[j] + sum[j];
+        }
+        memcpy(track_prev, track, dof * d);
+        if (flip >= 0)
+            continue;
+        /* the nearest of the other branches to the sample before (np.min: a NaN wins) against the step */
+        double other = INFINITY;
+        for (Py_ssize_t j = 0; j < 8; j++) {
+            if (j == b)
+                continue;
+            const double *alt = sols + (k * 8 + j) * dof;
+            const double v = isnan(alt[0]) ? INFINITY : row_norm(alt, prev, dof, 1);
+            if (!isnan(other) && (isnan(v) || v < other))
+                other = v;
+        }
+        if (other < row_norm(out, prev, dof, 0) - 1e-9)
+            flip = k;
+    }
+    result = Py_BuildValue("nnn", b, lost, flip);
+done:
+    release_buffers(views, 3);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"kernel", (PyCFunction)(void (*)(void))make_kernel, METH_VARARGS | METH_KEYWORDS,
      "kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None): the "
@@ -1661,6 +1755,8 @@ static PyMethodDef methods[] = {
      "tcp_jacobian_one(steps, q, tool, tcp, jac): batch.tcp_jacobian_one into tcp and jac."},
     {"chain_frames", chain_frames, METH_VARARGS,
      "chain_frames(steps, q, origins, axes, flange): batch.joint_frames into origins, axes and flange."},
+    {"follow_track", follow_track, METH_VARARGS,
+     "follow_track(sols, q_start, q): tracking._follow_closed_form on the batch IK's answer: q, (branch, lost, flip)."},
     {NULL, NULL, 0, NULL},
 };
 

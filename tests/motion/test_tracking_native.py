@@ -1,0 +1,73 @@
+"""The compiled parts of olp.motion.tracking against their numpy references: the track along one
+branch of the batch IK's answers (native.kernel.follow_track against tracking._track: the same
+joints bit for bit, the same problems), on random answers with samples out of reach, branch changes
+and steps across the half turn, and on paths of a library robot."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from olp.motion import tracking
+from olp.robot import native
+from olp.robot.library import load_robot
+
+COMPILED = native.kernel
+needs_kernel = pytest.mark.skipif(COMPILED is None, reason="the IK kernel is not built (or OLP_PURE_PYTHON=1)")
+
+
+@lru_cache(maxsize=None)
+def robot(name):
+    return load_robot(name)
+
+
+def compiled_track(r, sols, q_start):
+    q = np.empty((len(sols), sols.shape[2]))
+    b, lost, flip = COMPILED.follow_track(np.ascontiguousarray(sols), q_start, q)
+    if b < 0:
+        return tracking._out_of_reach(sols, q_start)
+    return q, tracking._track_problems(r, sols, q, q_start, b, lost, flip)
+
+
+def same(compiled, python):
+    (q_c, p_c), (q_p, p_p) = compiled, python
+    assert np.array_equal(q_c, q_p)
+    assert [(i, k, type(e), e.message) for i, k, e in p_c] == [(i, k, type(e), e.message) for i, k, e in p_p]
+
+
+@needs_kernel
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_follow_track_compiled_is_the_numpy_track(data):
+    r = robot("kuka_kr6_r900_sixx")
+    seed = data.draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    n = data.draw(st.integers(1, 40))
+    # a smooth path per branch, steps of up to `spread` rad (across the half turn too), then wrapped
+    spread = data.draw(st.sampled_from([0.01, 0.3, 2.0]))
+    start = rng.uniform(-np.pi, np.pi, (8, 6))
+    sols = tracking._wrap(start + np.cumsum(rng.uniform(-spread, spread, (n, 8, 6)), axis=0))
+    out = rng.random((n, 8)) < data.draw(st.sampled_from([0.0, 0.05, 0.3]))
+    if data.draw(st.booleans()):
+        out[0] = True  # nothing reaches the start
+    sols[out] = np.nan
+    q_start = sols[0, data.draw(st.integers(0, 7))].copy()
+    if np.isnan(q_start).any() or data.draw(st.booleans()):
+        q_start = rng.uniform(-np.pi, np.pi, 6)
+    same(compiled_track(r, sols, q_start), tracking._track(r, sols, q_start))
+
+
+@needs_kernel
+def test_follow_track_on_a_robot_path_is_the_numpy_track():
+    r = robot("abb_irb120")
+    q0 = np.radians([0, 20, 10, 0, 50, 0])
+    # the flange turning about its axis past the joint limits and out of reach along z
+    flange = np.repeat(r.fk_matrix(q0)[None], 60, axis=0)
+    flange[:, 2, 3] += np.linspace(0.0, 0.6, 60)
+    sols, _ = r.ik_batch(flange)
+    same(compiled_track(r, sols, q0), tracking._track(r, sols, q0))
+    assert tracking._track(r, sols, q0)[1]  # the path leaves the reach: a problem found
