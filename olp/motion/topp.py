@@ -4,6 +4,13 @@ The constraints (a speed bound on x = s'^2 and acceleration rows, normalised by 
 the stage-wise passes of toppra's TOPPRA.compute_parameterization(0, 0) on its seidel solver;
 `Parametrisation` is the answer, s(t) with constant s'' between grid points. `olp.motion.timing`
 builds the limits and checks the answer between grid points.
+
+The whole solve is compiled too (`olp/motion/_toppkernel.c`, issue 15): the path's derivatives at
+the grid points from the spline's coefficients, the constraint rows, the stage-wise LPs of toppra's
+seidel solver and both passes in one call, with the same numbers. `kernel` is that extension
+module, or None where it is not built, does not import, or the environment sets OLP_PURE_PYTHON=1;
+then toppra runs (it stays the reference: tests/motion/test_topp_kernel.py holds the two equal).
+`parametrise` reads `kernel` at each call, so a test can switch it off.
 """
 
 from __future__ import annotations
@@ -11,6 +18,7 @@ from __future__ import annotations
 import functools
 import logging
 import math
+import os
 
 import numpy as np
 from scipy.interpolate import PPoly
@@ -19,6 +27,21 @@ from olp.motion.chainpath import ChainPath
 from olp.motion.errors import SpeedNotReachable
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
+
+
+def _load_kernel():
+    if os.environ.get("OLP_PURE_PYTHON", "").strip() not in ("", "0"):
+        return None
+    try:
+        from olp.motion import _toppkernel
+    except ImportError:
+        return None
+    return _toppkernel
+
+
+kernel = _load_kernel()
+# what kernel.rest_to_rest returns
+DONE, NOT_CONTROLLABLE, GAVE_UP, BAD_GRID, NOT_TAKEN = range(5)
 
 
 class GeometricPath:
@@ -92,21 +115,51 @@ def _constraint_classes():
 
 
 def parametrise(path: ChainPath, grid, limits, robot) -> Parametrisation:
+    grid = np.array(grid, dtype=float)
+    sd = compiled_rest_to_rest(path, grid, limits)
+    if sd is NotImplemented:
+        sd = toppra_rest_to_rest(path, grid, limits, robot)
+    if sd is None or np.any(~np.isfinite(sd)):
+        raise SpeedNotReachable("no motion along the path keeps within the robot's limits",
+                                hint="the path probably runs too close to a singularity")
+    return Parametrisation(grid, sd)
+
+
+def _check_grid(path: ChainPath, grid: np.ndarray) -> None:
+    if grid[0] != 0.0 or grid[-1] != path.length or np.any(np.diff(grid) <= 0.0):
+        raise ValueError("toppra's grid must rise strictly over the whole path")
+
+
+def toppra_rest_to_rest(path: ChainPath, grid: np.ndarray, limits, robot) -> np.ndarray | None:
+    """`rest_to_rest` on toppra's seidel solver wrapper for the path (the reference)."""
     from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
 
     # the seidel solver wrapper alone: toppra's TOPPRA class around it probes every optional
     # solver package on construction and keeps per-stage records; `rest_to_rest` runs its
     # compute_parameterization(0, 0) on the wrapper directly
-    grid = np.array(grid, dtype=float)
-    if grid[0] != 0.0 or grid[-1] != path.length or np.any(np.diff(grid) <= 0.0):
-        raise ValueError("toppra's grid must rise strictly over the whole path")
+    _check_grid(path, grid)
     geometric = GeometricPath(path.spline, path.length)
     solver = seidelWrapper(constraints(geometric, grid, limits, robot), geometric, grid, solve_lp1d=True)
-    sd = rest_to_rest(solver)
-    if sd is None or np.any(~np.isfinite(sd)):
-        raise SpeedNotReachable("no motion along the path keeps within the robot's limits",
-                                hint="the path probably runs too close to a singularity")
-    return Parametrisation(grid, sd)
+    return rest_to_rest(solver)
+
+
+def compiled_rest_to_rest(path: ChainPath, grid: np.ndarray, limits):
+    """`toppra_rest_to_rest` in one call of the compiled kernel: the grid velocities s', None where
+    the path is not controllable, NaNs from where the forward pass gives up; NotImplemented where
+    there is no kernel or it does not take the arrays (then toppra runs)."""
+    k = kernel
+    spline = path.spline
+    if k is None or not isinstance(spline.extrapolate, bool):  # (not 'periodic')
+        return NotImplemented
+    sd = np.empty(len(grid))
+    status = k.rest_to_rest(spline.c, spline.x, spline.extrapolate, grid, path.length, limits["x_max"],
+                            limits["a_max"], limits["p_rate"], limits["p_rate_d"], sd)
+    if status == NOT_TAKEN:
+        return NotImplemented
+    if status == BAD_GRID:
+        _check_grid(path, grid)  # (raises)
+        return NotImplemented
+    return None if status == NOT_CONTROLLABLE else sd
 
 
 def rest_to_rest(solver) -> np.ndarray | None:
