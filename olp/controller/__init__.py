@@ -5,12 +5,16 @@ overrides, jogging, program pointer, step / run / BCO, teaching and the message 
     ctl = VirtualController(cell, program)
     ctl.set_enabling("middle"); ctl.jog_press(0, +1); ctl.step(); ctl.jog_release()
 
-Modules: `state` (mode and safety rules), `jog` (ruckig jogging), `guard` (limits, singularities,
-collisions ahead), `executor` (program execution), `teach` (record, touch up), `messages`,
-`speed` (the points T1 monitoring watches), `stops` (stop categories: which trigger brakes how,
-the `last_stop` record), `controller` (all of it, one cycle at a time),
-`leadthrough` (hand-guiding: the admittance law), `drag` (the operator's hand in a 3D view or
-on keys: a virtual spring from the mouse to the TCP).
+Modules, by the controller's parts: safety and stops (`state`: mode and safety rules, `stops`:
+stop categories, which trigger brakes how, the `last_stop` record, `stopping`: carrying them out
+and T1 speed monitoring, `speed`: the points it watches, `guard`: limits, singularities and
+collisions ahead, its collision slack `clearance`); jogging (`jogging`, its ruckig engine `jog`,
+`jog_maps`, `jog_values`); execution (`running`, `executor`, `stepping`, `window`, `path_brake`);
+teaching (`teach`); readout (`readout`, the external axes `mechanisms`, the vendors' words
+`conventions`, `messages`); hand-guiding (`leadthrough`: the guide, `admittance`: its law,
+`guided_step`: a twist as one cycle's joints; `drag`: the operator's hand in a 3D view or on
+keys, a virtual spring from the mouse to the TCP). `controller` is the facade over them, `cycle`
+runs them one control cycle at a time, `workspace` is what they run.
 """
 
 from olp.controller.controller import ControllerSettings, Readout, VirtualController

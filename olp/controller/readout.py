@@ -1,7 +1,7 @@
 """Where the robot is, as the pendant shows it: joints, axis values, flange and TCP poses, the
-configuration, the external axes (mm, deg), the readout in the active base and tool; the base and
-the frames where the external axes put them. A part of `VirtualController` (it gets it as
-`ctl`), without state of its own."""
+configuration, the external axes (mm, deg), the readout in the active base and tool (the base
+and the frames where the external axes put them: `olp.controller.mechanisms`). A part of
+`VirtualController` (it gets it as `ctl`), without state of its own."""
 
 from __future__ import annotations
 
@@ -38,6 +38,8 @@ class Position:
         return ctl.cell.express(self.tcp_world, where, axes=ctl.mechanism_axes() or None, tree=ctl.tree)
 
     def axis_ranges_deg(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) of each axis in the controller's degrees at the robot's pose, the
+        others kept (FANUC: the J3 range moves with J2)."""
         return self.ctl.jogger.axes.ranges_deg(self.ctl.q)
 
     @property

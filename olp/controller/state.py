@@ -159,8 +159,12 @@ class SafetyState:
             self._on_change()
 
     def switch_drives_on(self) -> bool:
-        """The drives-on key (AUT); in T1/T2 the enabling switch does it."""
-        if self.mode in MANUAL_MODES or self.estop_active or self.messages.blocking:
+        """The drives-on key (AUT); in T1/T2 the enabling switch does it (a note says so)."""
+        if self.mode in MANUAL_MODES:
+            self.messages.post("drives", "In T1 and T2 the enabling switch switches the drives on", "info",
+                               time=self.clock())
+            return False
+        if self.estop_active or self.messages.blocking:
             return False
         self._aut_drives = True
         self._on_change()

@@ -106,6 +106,12 @@ class Stops:
     def braking(self) -> bool:
         return self._meter is not None
 
+    @property
+    def drives_on(self) -> bool:
+        """The drives as the robot has them: on while a stop still brakes (a STOP 1 switches
+        them off at standstill), otherwise as the safety state commands (`safety.drives_on`)."""
+        return self.ctl.safety.drives_on or self.braking
+
     def refusal(self) -> str | None:
         if self.category is StopCategory.STOP1:
             return "Robot braking (STOP 1): wait until it stands"

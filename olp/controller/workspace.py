@@ -3,7 +3,7 @@
 The controller reads `cell`, `program`, `placement`, `robot`, `version` and `changed` (an
 `olp.events.Event` carrying a change with `rows` and `reset`) and hands its edits to
 `apply(edit)` (an `olp.teach.edit.ProgramEdit`). olp.session's `Document` is such a workspace,
-with undo; `LocalProgram` is the plain one a headless controller makes for itself.
+with undo; `LocalProgram` is the plain one a headless controller makes for itself (`workspace_of`).
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 from olp.events import Event
+from olp.program.program import Program
 from olp.teach.edit import ProgramEdit, apply_to_program
 
 
@@ -48,3 +49,20 @@ class LocalProgram:
         rows += tuple(r for name in edit.points for r in self.program.users_of(name))
         self.version += 1
         self.changed.emit(ProgramChanged(edit.text, tuple(sorted(set(rows))), bool(edit.instructions)))
+
+
+def workspace_of(cell=None, program=None, robot_id: str | None = None, document=None):
+    """What a controller runs: `document` if given, else a `LocalProgram` of `cell` and `program`
+    (an empty one if None) on robot `robot_id`. ValueError without a cell or a document, or for
+    a program that runs on another robot."""
+    if document is not None:
+        return document
+    if cell is None:
+        raise ValueError("VirtualController needs a cell or a document")
+    if program is None:
+        program = Program("new_program", robot=robot_id)
+    elif robot_id is not None and program.robot not in (None, robot_id):
+        raise ValueError(f"program {program.name!r} runs on {program.robot!r}, not {robot_id!r}")
+    if program.robot is None and robot_id is not None:
+        program.robot = robot_id
+    return LocalProgram(cell, program)
