@@ -16,6 +16,8 @@ A released key brakes with the jog's own ramp (ruckig, the jog's acceleration an
 (`brake`) brakes the same dof, so the robot keeps to the jog direction, with the axes' own limits
 (for Cartesian jogs: the acceleration along the jog direction that keeps every axis within its
 limits at the current pose).
+
+The external axes E1..En jog the same way (`olp.controller.jog_external`).
 """
 
 from __future__ import annotations
@@ -25,10 +27,11 @@ import math
 import numpy as np
 from ruckig import ControlInterface, InputParameter, OutputParameter, Result, Ruckig, Trajectory
 
-from olp.controller.guard import EPS_JOINT, MotionGuard, Verdict
+from olp.controller.guard import MotionGuard, Verdict
+from olp.controller.jog_external import ExternalJog
 from olp.controller.jog_maps import AxisMap, AxisTurn, CartesianMap
-from olp.controller.jog_values import (CAP_MARGIN, COORDINATES, CYCLE, REST, UNREACHABLE, ExternalAxes,
-                                       ExternalRuckig, Increment, JogMotion, JogResult, JogSpeeds)
+from olp.controller.jog_values import (CAP_MARGIN, COORDINATES, CYCLE, REST, UNREACHABLE, ExternalAxes, Increment,
+                                       JogMotion, JogResult, JogSpeeds)
 from olp.controller.speed import MonitoredPoints
 from olp.controller.state import T1_SPEED_LIMIT
 
@@ -52,7 +55,7 @@ class Jogger:
         self.motion: JogMotion | None = None
         self.axes = AxisMap(robot)
         self.external: ExternalAxes | None = None  # set by the controller for a robot with E1..En
-        self._ext: ExternalRuckig | None = None
+        self._ext: ExternalJog | None = None  # made at the first external axis jog
 
     # -- keys ---------------------------------------------------------------------------------
 
@@ -142,20 +145,9 @@ class Jogger:
                 return True
             if m.moving:
                 return False
-        s, o = self.speeds, max(min(override, 1.0), 0.01)
-        vmax = s.axis_velocity * ext_axes.velocity
-        vmax = np.where(ext_axes.carries_robot, np.minimum(vmax, CAP_MARGIN * self.cap), vmax) * o
-        amax = s.axis_acceleration * ext_axes.acceleration
-        jmax = s.axis_jerk * ext_axes.jerk
-        if self._ext is None:
-            self._ext = ExternalRuckig(len(ext_axes), self.dt)
-        ext = np.asarray(ext, dtype=float)
-        self.motion = JogMotion(key, direction, increment, None, ext, vmax, amax, jmax)
-        if increment is not None and ext_axes.axes[key].prismatic:  # a track: the increment's mm
-            self.motion.goal[key] = float(ext[key]) + direction * increment.linear
-        self.motion.external = True
-        self.motion.looked = ext_axes.assess(np.asarray(q, dtype=float), ext)
-        self.motion.ext_slack = ext_axes.slack(ext)
+        if self._ext is None or self._ext.axes is not ext_axes:
+            self._ext = ExternalJog(ext_axes, self.dt)
+        self.motion = self._ext.motion(q, ext, key, direction, increment, self.speeds, override, self.cap)
         return True
 
     def release(self, key: int | None = None) -> None:
@@ -180,9 +172,7 @@ class Jogger:
         self.stop()
         m.emergency = True
         if m.external:
-            ext_axes = self.external
-            m.inp.max_acceleration = [max(float(x), float(y)) for x, y in
-                                      zip(factor * ext_axes.acceleration, m.inp.max_acceleration)]
+            self._ext.brake(m, factor)
             return
         acc = factor * self.robot.acceleration_limits
         jerk = factor * self.robot.jerk_limits
@@ -225,7 +215,10 @@ class Jogger:
         if m is None:
             return JogResult(q)
         if m.external:
-            return self._step_external(m, q, np.asarray(ext, dtype=float))
+            result, over = self._ext.step(m, q, np.asarray(ext, dtype=float), self.guard)
+            if over:
+                self.motion = None
+            return result
         braking = m.blocked is not None or (m.goal is None and not m.held)
         m.command(braking)
         result = self._otg.update(m.inp, self._out)
@@ -256,52 +249,6 @@ class Jogger:
             if not m.held or m.goal is not None:
                 self.motion = None
         return JogResult(q_next, verdict, flange=flange)
-
-    def _step_external(self, m: JogMotion, q: np.ndarray, ext: np.ndarray) -> JogResult:
-        """One cycle of an external axis jog: as an axis jog, the stopping point checked against
-        the axes' software limits and (the mechanisms there) collisions before each step."""
-        r = self._ext
-        braking = m.blocked is not None or (m.goal is None and not m.held)
-        m.command(braking)
-        result = r.otg.update(m.inp, r.out)
-        if result not in (Result.Working, Result.Finished):
-            self.motion = None
-            return JogResult(q, Verdict("jog", f"Jogging stopped: trajectory error {result}"), frozen=True, ext=ext)
-        verdict = None if braking else self._check_external(m, q)
-        if verdict is not None:
-            m.blocked = verdict
-            m.command(True)
-            r.otg.update(m.inp, r.out)
-        e_next = np.array(r.out.new_position, dtype=float)
-        r.out.pass_to_input(m.inp)
-        if m.finished and (not m.held or m.goal is not None):
-            self.motion = None
-        return JogResult(q, verdict, ext=e_next)
-
-    def _check_external(self, m: JogMotion, q: np.ndarray) -> Verdict | None:
-        r, ext_axes = self._ext, self.external
-        out = r.out
-        stop_at = list(out.new_position)
-        if any(abs(v) > REST for v in out.new_velocity) or any(abs(a) > REST for a in out.new_acceleration):
-            brake = r.brake_inp
-            brake.current_position, brake.current_velocity = out.new_position, out.new_velocity
-            brake.current_acceleration = out.new_acceleration
-            brake.max_velocity, brake.max_acceleration = m.inp.max_velocity, m.inp.max_acceleration
-            brake.max_jerk = m.inp.max_jerk
-            r.brake.calculate(brake, r.traj)
-            stop_at = list(r.traj.at_time(r.traj.duration)[0])
-        e_stop = np.array(stop_at, dtype=float)
-        slack = ext_axes.slack(e_stop)
-        deeper = (slack < 0.0) & (slack < m.ext_slack - EPS_JOINT)
-        if np.any(deeper):
-            i = int(np.argmax(deeper))
-            upper = e_stop[i] - ext_axes.lower[i] > ext_axes.upper[i] - e_stop[i]
-            return Verdict("limit", f"Software limit switch {ext_axes.names[i]} {'+' if upper else '-'}")
-        looked = ext_axes.assess(q, e_stop)
-        verdict = self.guard.verdict(m.looked, looked)
-        if verdict is None:
-            m.looked, m.ext_slack = looked, slack
-        return verdict
 
     @staticmethod
     def _flange_of(m: JogMotion, q_next) -> np.ndarray | None:

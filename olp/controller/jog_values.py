@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from ruckig import ControlInterface, InputParameter, OutputParameter, Ruckig, Trajectory
+from ruckig import ControlInterface, InputParameter
 
 from olp.controller.guard import Verdict
 from olp.controller.jog_maps import AxisMap, AxisTurn, CartesianMap
@@ -90,17 +90,6 @@ class ExternalAxes:
     def slack(self, ext) -> np.ndarray:
         ext = np.asarray(ext, dtype=float)
         return np.minimum(ext - (self.lower + self.margin), (self.upper - self.margin) - ext)
-
-
-class ExternalRuckig:
-    """Ruckig objects sized to the external axes (the jog's and the stopping point's)."""
-
-    def __init__(self, n: int, dt: float) -> None:
-        self.otg, self.out = Ruckig(n, dt), OutputParameter(n)
-        self.brake, self.traj, self.brake_inp = Ruckig(n), Trajectory(n), InputParameter(n)
-        self.brake_inp.control_interface = ControlInterface.Velocity
-        self.brake_inp.target_velocity = [0.0] * n
-        self.brake_inp.target_acceleration = [0.0] * n
 
 
 class JogMotion:
