@@ -5,6 +5,11 @@ joint space: unit speed keeps toppra well conditioned, and the path is C1 throug
 points (evenly, where the path turns, on the ramps at both ends); `Checks` evaluates the path
 between them, where the discretisation can let a limit slip; `grid_limits` turns the sample
 limits into the bounds toppra gets at its grid points.
+
+The path is evaluated here by `ChainPath.derivatives` (several derivative orders from one interval
+search) and `ChainPath.at_samples` (the derivatives at the samples, read off the coefficients):
+the same arithmetic as scipy's PPoly evaluation, so the same numbers as `path.spline(s, nu)`,
+which toppra is given.
 """
 
 from __future__ import annotations
@@ -24,11 +29,18 @@ CHECKS_PER_INTERVAL = 6
 BIG = 1e9  # stands for "no limit" inside toppra
 TOLERANCE = 2e-3  # relative overshoot between grid points that is left as it is
 RESCALE = 0.01  # up to this overshoot the chain is slowed down uniformly, beyond it re-solved
+_FRACTIONS = np.linspace(0.0, 1.0, CHECKS_PER_INTERVAL, endpoint=False)  # check points in a grid interval
+_RAMP = np.arange(8.0)  # grid points on each ramp (np.linspace(0, ramp, 8))
 
 
 def per_sample_limits(robot, pieces, override):
     """Per sample: joint velocities (n), accelerations (n), TCP speed, rotation speed, path
     acceleration, joint jerks (n; scaled like the accelerations, as the jerk-limited PTP does)."""
+    return piece_limits(robot, pieces, override)[np.repeat(np.arange(len(pieces)), [len(p.q) for p in pieces])]
+
+
+def piece_limits(robot, pieces, override) -> np.ndarray:
+    """The rows of `per_sample_limits`, one per piece."""
     jerk_limits = robot.jerk_limits if len(robot.jerk_limits) == robot.dof else np.full(robot.dof, math.inf)
     rows = []
     for p in pieces:
@@ -40,7 +52,27 @@ def per_sample_limits(robot, pieces, override):
         ori = lim.orientation_speed * override if p.cartesian else math.inf
         tcp_acc = lim.tcp_acceleration * override**2 if p.cartesian else math.inf
         rows.append(np.concatenate([vel, acc, [tcp, ori, tcp_acc], jerk]))
-    return np.repeat(np.array(rows), [len(p.q) for p in pieces], axis=0)
+    return np.array(rows)
+
+
+def spline_terms(c: np.ndarray, z: np.ndarray, orders) -> list[np.ndarray]:
+    """Derivatives `orders` of the polynomials with coefficients c (k, N, d; highest power first)
+    at the offsets z (N,) from their breakpoints, term by term as scipy's PPoly evaluation sums
+    them (c * z^p * p!/(p - nu)!, the powers built up by multiplication, from 0): the same numbers."""
+    k = c.shape[0]
+    powers = [None, z[:, None]]  # z^0 (a factor 1, left out), z^1, ...
+    for _ in range(2, k):
+        powers.append(powers[-1] * powers[1])
+    out = []
+    for nu in orders:
+        res = 0.0
+        for p in range(nu, k):
+            term = c[k - 1 - p] if p == nu else c[k - 1 - p] * powers[p - nu]
+            factor = math.perm(p, nu)
+            res = res + (term * float(factor) if factor != 1 else term)
+        out.append(res if nu < k else np.zeros(c.shape[1:]))
+    return out
+
 
 class ChainPath:
     """The chain's samples joined into one joint path over its joint-space arc length s."""
@@ -48,73 +80,136 @@ class ChainPath:
     def __init__(self, robot, pieces: list[Piece], override: float) -> None:
         q = np.vstack([p.q for p in pieces])
         sizes = [len(p.q) for p in pieces]
-        owner = np.repeat([p.index for p in pieces], sizes)
-        lim = per_sample_limits(robot, pieces, override)
         piece_id = np.repeat(np.arange(len(pieces)), sizes)
-        # the pieces' own unit tangents where they are exact: blend ends (on the moves) and chain ends
-        slope = np.full(q.shape, np.nan)
+        step = np.linalg.norm(np.diff(q, axis=0), axis=1)
+        keep = step > 1e-9
         first = np.cumsum([0] + sizes)[:-1]
+        # the pieces' own unit tangents where they are exact: blend ends (on the moves) and chain ends
+        slopes = {}
         for k, p in enumerate(pieces):
             for j, t in zip((first[k], first[k] + len(p.q) - 1), p.tangents):
                 if t is not None:
-                    slope[j] = t
-        keep = np.concatenate([[True], np.linalg.norm(np.diff(q, axis=0), axis=1) > 1e-9])
-        self.q, self.owner, self.lim = q[keep], owner[keep], lim[keep]
-        self.piece_id = piece_id[keep]
-        slope = slope[keep]
-        self.s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.q, axis=0), axis=1))])
+                    slopes[int(j)] = t
+        if not keep.all():
+            keep = np.concatenate([[True], keep])
+            at = np.cumsum(keep) - 1  # index of each kept sample among the kept ones
+            slopes = {int(at[j]): t for j, t in slopes.items() if keep[j]}
+            q, piece_id = q[keep], piece_id[keep]
+            step = np.linalg.norm(np.diff(q, axis=0), axis=1)
+        self.q, self.piece_id = q, piece_id
+        self.owner = np.array([p.index for p in pieces])[piece_id]
+        self.lim = piece_limits(robot, pieces, override)[piece_id]
+        self.s = np.concatenate([[0.0], np.cumsum(step)])
         self.length = float(self.s[-1])
-        starts = np.concatenate([[0], np.flatnonzero(np.diff(self.piece_id)) + 1])  # piece_id rises
-        self.pieces = self.piece_id[starts]  # (np.unique of it)
+        starts = np.concatenate([[0], np.flatnonzero(np.diff(piece_id)) + 1])  # piece_id rises
+        self.pieces = piece_id[starts]  # (np.unique of it)
+        self.ends = np.append(starts[1:], len(self.s)) - 1  # each piece's last sample
         # C2 within pieces, C1 where they meet: one global C2 spline would ring, a blend's
         # curvature leaking into the straight parts next to it
-        known = np.flatnonzero(np.isfinite(slope[:, 0]))
-        self.spline = joined_spline(self.s, self.q, {int(j): slope[j] for j in known})
+        slopes = {j: np.array(t, dtype=float) for j, t in sorted(slopes.items())}
+        self.spline = joined_spline(self.s, self.q, {j: t for j, t in slopes.items() if math.isfinite(t[0])})
         self.cartesian = any(p.cartesian for p in pieces)
         self.chain, self.tool = robot.chain, pieces[0].tool if pieces[0].tool is not None else np.eye(4)
         self.bounds = np.append(self.s[starts], self.length)  # where each piece starts, and the end
         self.n = robot.dof
         self._rates = None
         self._rate_slope = None
+        self._at_samples = {}
 
     def sample_of(self, s) -> np.ndarray:
         """Index of the sample whose interval [s_k, s_k+1) holds s (its limits apply there)."""
         return np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.s) - 1)
 
+    def derivatives(self, s, orders, sample=None) -> list[np.ndarray]:
+        """path.spline(s, nu) for each nu in orders from one interval search (`sample`: sample_of(s),
+        if known): the spline's knots are the samples."""
+        s = np.asarray(s, dtype=float)
+        if sample is None:
+            sample = self.sample_of(s)
+        i = np.minimum(sample, len(self.s) - 2)
+        return spline_terms(self.spline.c[:, i], s - self.s[i], orders)
+
+    def at_samples(self, order: int) -> np.ndarray:
+        """path.spline(self.s, order), kept: at a knot the offset is 0 and only one term is left
+        (the last sample lies at the end of the last polynomial)."""
+        if order not in self._at_samples:
+            c, k = self.spline.c, self.spline.c.shape[0]
+            inner = 0.0 + c[k - 1 - order] * float(math.perm(order, order)) if order < k else np.zeros(c.shape[1:])
+            last = self.derivatives(self.s[-1:], (order,), np.array([len(self.s) - 1]))[0]
+            self._at_samples[order] = np.vstack([inner, last])
+        return self._at_samples[order]
+
     def sample_rates(self) -> tuple[np.ndarray, np.ndarray]:
         """tcp_rates at the samples (computed once; smooth, so other points interpolate them)."""
         if self._rates is None:
-            self._rates = self.tcp_rates(self.s) if self.cartesian else (np.zeros(len(self.s)),) * 2
+            if self.cartesian:
+                self._rates = self._rates_of(self.at_samples(0), self.at_samples(1))
+            else:
+                self._rates = (np.zeros(len(self.s)),) * 2
         return self._rates
 
     def rate_slope(self) -> np.ndarray:
         """d|p'|/ds at the samples (for the TCP's tangential acceleration |p'| s'' + |p'|' s'^2)."""
         if self._rate_slope is None:
             rate = self.sample_rates()[0]
-            self._rate_slope = np.gradient(rate, self.s) if len(self.s) > 2 else np.zeros_like(rate)
+            self._rate_slope = gradient(rate, self.s) if len(self.s) > 2 else np.zeros_like(rate)
         return self._rate_slope
 
     def tcp_rates(self, s) -> tuple[np.ndarray, np.ndarray]:
         """|dp/ds| and |d theta/ds| of the TCP on the path as it will run (J(q) q')."""
-        _, jac = tcp_jacobian(self.chain, self.spline(s), self.tool)
-        d1 = self.spline(s, 1)
+        return self._rates_of(*self.derivatives(s, (0, 1)))
+
+    def _rates_of(self, q, d1) -> tuple[np.ndarray, np.ndarray]:
+        _, jac = tcp_jacobian(self.chain, q, self.tool)
         return (np.linalg.norm(np.einsum("nij,nj->ni", jac[:, :3], d1), axis=1),
                 np.linalg.norm(np.einsum("nij,nj->ni", jac[:, 3:], d1), axis=1))
 
     def checks(self, grid) -> Checks:
         return Checks(self, grid)
 
+
+def gradient(f: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """np.gradient(f, x) of a 1-D f (second order inside, first order at the ends), with numpy's
+    own arithmetic, so the same numbers, without its argument handling."""
+    dx = np.diff(x)
+    out = np.empty_like(f)
+    if (dx == dx[0]).all():
+        out[1:-1] = (f[2:] - f[:-2]) / (2.0 * dx[0])
+        out[0] = (f[1] - f[0]) / dx[0]
+        out[-1] = (f[-1] - f[-2]) / dx[0]
+        return out
+    dx1, dx2 = dx[:-1], dx[1:]
+    a = -dx2 / (dx1 * (dx1 + dx2))
+    b = (dx2 - dx1) / (dx1 * dx2)
+    c = dx1 / (dx2 * (dx1 + dx2))
+    out[1:-1] = a * f[:-2] + b * f[1:-1] + c * f[2:]
+    out[0] = (f[1] - f[0]) / dx[0]
+    out[-1] = (f[-1] - f[-2]) / dx[-1]
+    return out
+
+
+def _sorted_unique(values: np.ndarray) -> np.ndarray:
+    """np.unique of a 1-D float array (no NaNs)."""
+    values = np.sort(values)
+    return values[np.concatenate([[True], values[1:] != values[:-1]])]
+
+
 class Checks:
     """The path at the check points (CHECKS_PER_INTERVAL per grid interval and the spline's knots),
-    computed once: limits slip between grid points, so every timing is checked there, evenly in s."""
+    computed once: limits slip between grid points, so every timing is checked there, evenly in s.
+    The grid points are check points (`grid_at`: where)."""
 
     def __init__(self, path: ChainPath, grid) -> None:
-        frac = np.linspace(0.0, 1.0, CHECKS_PER_INTERVAL, endpoint=False)
-        s = np.union1d((grid[:-1, None] + frac * np.diff(grid)[:, None]).ravel(), np.append(path.spline.x, grid[-1]))
+        s = _sorted_unique(np.concatenate([(grid[:-1, None] + _FRACTIONS * np.diff(grid)[:, None]).ravel(),
+                                           path.s, grid[-1:]]))
         self.s = s[(s >= 0.0) & (s <= grid[-1])]
-        n, at = path.n, path.lim[path.sample_of(self.s)]
+        self.sample = path.sample_of(self.s)
+        n, self.at = path.n, path.lim[self.sample]
+        at = self.at
         self.vel, self.acc = at[:, :n], at[:, n:2 * n]
-        self.d1, self.d2 = path.spline(self.s, 1), path.spline(self.s, 2)
+        self._path = path
+        self.d1, self.d2 = path.derivatives(self.s, (1, 2), self.sample)
+        self.abs_d1 = np.abs(self.d1)
         cartesian = np.isfinite(at[:, 2 * n])
         # |dp/ds| and |d theta/ds| (smooth along the path): exact at the samples, interpolated between
         rate, turn = path.sample_rates()
@@ -122,7 +217,17 @@ class Checks:
         with np.errstate(divide="ignore", invalid="ignore"):
             self.tcp_v = np.where(cartesian, self.rate / at[:, 2 * n], 0.0)  # rate per limit
             self.tcp_w = np.where(cartesian, self.turn / at[:, 2 * n + 1], 0.0)
+        self.tcp_vw = np.maximum(self.tcp_v, self.tcp_w)
         self.interval = np.clip(np.searchsorted(grid, self.s, side="right") - 1, 0, len(grid) - 2)
+        self.grid_at = np.searchsorted(self.s, grid)
+        self._d3 = None
+
+    @property
+    def d3(self) -> np.ndarray:
+        """The path's third derivative at the check points (computed once)."""
+        if self._d3 is None:
+            self._d3 = self._path.derivatives(self.s, (3,), self.sample)[0]
+        return self._d3
 
     def rates_at(self, points) -> tuple[np.ndarray, np.ndarray]:
         """The TCP rates at grid points or samples (all of them are check points)."""
@@ -132,49 +237,59 @@ class Checks:
     def ratios(self, timed) -> tuple[np.ndarray, np.ndarray]:
         """Use of the velocity-like (joints, TCP) and the acceleration limits at the check points."""
         sd, sdd = timed.rates_at(self.s)
-        qd = np.abs(self.d1) * sd[:, None]
+        qd = self.abs_d1 * sd[:, None]
         qdd = np.abs(self.d2 * (sd**2)[:, None] + self.d1 * sdd[:, None])
-        rv = np.maximum((qd / self.vel).max(axis=1), np.maximum(self.tcp_v, self.tcp_w) * sd)
+        rv = np.maximum((qd / self.vel).max(axis=1), self.tcp_vw * sd)
         return rv, (qdd / self.acc).max(axis=1)
+
 
 def make_grid(path) -> np.ndarray:
     """Grid points: evenly over each piece, plus wherever the joint path turns (every
     GRID_TURN rad of direction change), so a tight blend is resolved however short it is."""
     bounds, total = path.bounds, path.length
     h = total / GRID_PER_CHAIN
-    even = [np.linspace(lo, hi, max(GRID_PER_PIECE, math.ceil((hi - lo) / h)) + 1)[:-1]
-            for lo, hi in zip(bounds[:-1], bounds[1:]) if hi > lo]
+    lo, hi = bounds[:-1], bounds[1:]
+    lo, hi = lo[hi > lo], hi[hi > lo]
+    # per piece np.linspace(lo, hi, m + 1)[:-1]: lo + i (hi - lo) / m, its arithmetic
+    m = np.maximum(GRID_PER_PIECE, np.ceil((hi - lo) / h)).astype(int)
+    first = np.cumsum(m) - m
+    i = np.arange(m.sum()) - np.repeat(first, m)
+    even = i * np.repeat((hi - lo) / m, m) + np.repeat(lo, m)
+    bend = np.abs(path.at_samples(2)).max(axis=1)
     probe = path.s
-    bend = np.abs(path.spline(probe, 2)).max(axis=1)
     turned = np.concatenate([[0.0], np.cumsum(0.5 * (bend[1:] + bend[:-1]) * np.diff(probe))])
     extra = np.interp(np.arange(GRID_TURN, turned[-1], GRID_TURN), turned, probe)
     start, end = _ramps(path)
-    ramps = [np.linspace(0.0, start, 8), total - np.linspace(0.0, end, 8)]
-    grid = np.union1d(np.concatenate(even + [extra] + ramps), [total])
+    ramps = _RAMP[:, None] * (np.array([start, end]) / 7.0)  # np.linspace(0, ramp, 8) of both
+    ramps[-1] = start, end
+    grid = _sorted_unique(np.concatenate([even, extra, ramps[:, 0], total - ramps[:, 1], [total]]))
     return grid[np.concatenate([[True], np.diff(grid) > 1e-9 * max(total, 1.0)])]
 
 
 def _ramps(path) -> tuple[float, float]:
     """Path length (in s) of the speed-up at the start and the slow-down at the end, at most a
     quarter of the chain each: the grid needs points there however short the ramp is."""
-    n, ends = path.n, np.array([0.0, path.length])
+    n = path.n
     rates = path.sample_rates()[0][[0, -1]]
-    dq = np.abs(path.spline(ends, 1))
+    dq = np.abs(path.at_samples(1)[[0, -1]])
+    lim = path.lim[[0, -1]]
+    with np.errstate(divide="ignore", over="ignore"):
+        v_joint, a_joint = (lim[:, :n] / dq).min(axis=1), (lim[:, n:2 * n] / dq).min(axis=1)
     out = []
     for k in (0, 1):
-        lim = path.lim[0 if k == 0 else -1]
-        rate = rates[k] if np.isfinite(lim[2 * n]) else 0.0
-        with np.errstate(divide="ignore", over="ignore"):
-            v = min(np.min(lim[:n] / dq[k]), lim[2 * n] / rate if rate > 0 else np.inf)
-            a = min(np.min(lim[n:2 * n] / dq[k]), lim[2 * n + 2] / rate if rate > 0 else np.inf)
-        out.append(min(v * v / a, 0.25 * path.length) if np.isfinite(v * a) and a > 0 else 0.0)
+        rate = float(rates[k]) if math.isfinite(lim[k, 2 * n]) else 0.0
+        v = min(float(v_joint[k]), float(lim[k, 2 * n]) / rate if rate > 0 else math.inf)
+        a = min(float(a_joint[k]), float(lim[k, 2 * n + 2]) / rate if rate > 0 else math.inf)
+        out.append(min(v * v / a, 0.25 * path.length) if math.isfinite(v * a) and a > 0 else 0.0)
     return out[0], out[1]
+
 
 def grid_limits(robot, path: ChainPath, grid, checks: Checks):
     """Bounds at the grid points: the tightest sample limit in either neighbouring grid interval,
     so a limit that drops (a slower blend) is kept over the whole interval before it."""
     n, s, lim = robot.dof, path.s, path.lim
-    first = path.sample_of(grid[:-1])
+    at_grid = checks.grid_at
+    first = checks.sample[at_grid[:-1]]  # path.sample_of(grid[:-1])
     last = np.maximum(first, np.searchsorted(s, grid[1:], side="left") - 1)
     # the least limit over samples first..last of each interval, in one reduction: pairs
     # (first, last + 1) of indices, every second segment wanted (a row of inf closes the last)
@@ -182,9 +297,9 @@ def grid_limits(robot, path: ChainPath, grid, checks: Checks):
     interval = np.minimum.reduceat(np.vstack([lim, np.full((1, lim.shape[1]), np.inf)]), ends, axis=0)[::2]
     at = np.minimum(np.vstack([interval[:1], interval]), np.vstack([interval, interval[-1:]]))
     vel, acc, tcp_v, ori_v, tcp_a = at[:, :n], at[:, n:2 * n], at[:, 2 * n], at[:, 2 * n + 1], at[:, 2 * n + 2]
-    dq = np.abs(path.spline(grid, 1))
-    rate, ori_rate = checks.rates_at(grid)
-    rate_d = np.gradient(rate, grid) if len(grid) > 2 else np.zeros_like(rate)
+    dq = checks.abs_d1[at_grid]
+    rate, ori_rate = checks.rate[at_grid], checks.turn[at_grid]
+    rate_d = gradient(rate, grid) if len(grid) > 2 else np.zeros_like(rate)
     with np.errstate(divide="ignore", over="ignore"):
         x_max = np.min(np.column_stack([(vel / dq) ** 2, (tcp_v / rate) ** 2, (ori_v / ori_rate) ** 2]), axis=1)
     a_max = np.column_stack([acc, np.where(np.isfinite(tcp_a), tcp_a, BIG)])

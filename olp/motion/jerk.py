@@ -127,8 +127,8 @@ def flatten_dips(path: ChainPath, grid, checks: Checks, limits, window: float) -
     dip's own speed is the one that keeps the joint acceleration and jerk with a constant path
     speed: |q''| s'^2 <= a and |q'''| s'^3 <= j (besides the velocity and TCP speed bounds)."""
     n = path.n
-    at = path.lim[path.sample_of(checks.s)]
-    d3 = np.abs(path.spline(checks.s, 3))
+    at = checks.at
+    d3 = np.abs(checks.d3)
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         x = np.min(np.column_stack([
             (checks.vel / np.abs(checks.d1)) ** 2, 1.0 / np.maximum(checks.tcp_v, checks.tcp_w) ** 2,
@@ -203,7 +203,7 @@ def _ramp_time(path: ChainPath, checks: Checks, timed) -> float:
     n = path.n
     sd, sdd = timed.rates_at(checks.s)
     qdd = np.abs(checks.d2 * (sd**2)[:, None] + checks.d1 * sdd[:, None])
-    jerk = path.lim[path.sample_of(checks.s), 2 * n + 3:3 * n + 3]
+    jerk = checks.at[:, 2 * n + 3:3 * n + 3]
     return float(np.max(qdd / jerk))
 
 
@@ -236,8 +236,9 @@ def _use(path: ChainPath, smooth: _Smoothed, dt: float) -> _Use:
     tc = np.empty(2 * len(t) - 1)
     tc[0::2], tc[1::2] = t, 0.5 * (t[1:] + t[:-1])
     s, sd, sdd = smooth.at(tc)
-    at = path.lim[path.sample_of(s)]
-    d1, d2 = path.spline(s, 1), path.spline(s, 2)
+    sample = path.sample_of(s)
+    at = path.lim[sample]
+    d1, d2 = path.derivatives(s, (1, 2), sample)
     qd = d1 * sd[:, None]
     qdd = d2 * (sd * sd)[:, None] + d1 * sdd[:, None]
     rv = (np.abs(qd) / at[:, :n]).max(axis=1)

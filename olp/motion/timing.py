@@ -82,41 +82,46 @@ def time_chain(robot, pieces: list[Piece], options, override: float) -> TimedCha
         flatten_dips(path, grid, checks, limits, 0.5 * longest_ramp(path))
     for attempt in range(3):
         timed = parametrise(path, grid, limits, robot)
-        need = _overshoot(checks, timed)
+        ratios = checks.ratios(timed)
+        need = _overshoot(ratios)
         if need <= 1.0 + TOLERANCE:
             break
         if need <= 1.0 + RESCALE or attempt == 2:  # a little: cheaper to slow down than to re-solve
             timed.slow_down(need)
             break
-        _tighten(checks, timed, limits)
+        _tighten(checks, ratios, timed, limits)
     if jerky:
         timed = limit_jerk(path, grid, checks, limits, timed, options.dt,
                            lambda: parametrise(path, grid, limits, robot))
     t = sample_times(timed.duration, options.dt)
     s_t, sd_t, sdd_t = timed.at(t)
-    qd1 = path.spline(s_t, 1)
-    q = path.spline(s_t)
+    sample = path.sample_of(s_t)
+    q, qd1, d2 = path.derivatives(s_t, (0, 1, 2), sample)
     q[-1] = path.q[-1]
     qd = qd1 * sd_t[:, None]
-    qdd = path.spline(s_t, 2) * (sd_t**2)[:, None] + qd1 * sdd_t[:, None]
+    qdd = d2 * (sd_t**2)[:, None] + qd1 * sdd_t[:, None]
     qd[-1], qdd[-1] = 0.0, 0.0
-    chain = TimedChain(t, q, qd, qdd, path.owner[path.sample_of(s_t)], {})
-    starts = timed.time_at(path.bounds[:-1])
+    chain = TimedChain(t, q, qd, qdd, path.owner[sample], {})
+    # when each piece starts, and each blend ends (at its own last sample, on the next move): one call
+    blend = [k for k in path.pieces if pieces[k].is_blend]
+    times = timed.time_at(np.concatenate([path.bounds[:-1], path.s[path.ends[np.searchsorted(path.pieces, blend)]]]))
+    starts, blend_ends = times[:len(path.pieces)], times[len(path.pieces):]
     ends = np.append(starts[1:], timed.duration)
+    blend_end = dict(zip(blend, blend_ends))
     for k_piece, t0, t1 in zip(path.pieces, starts, ends):
         index = pieces[k_piece].index
         old = chain.segments.get(index)
         chain.segments[index] = (min(t0, old[0]), max(t1, old[1])) if old else (float(t0), float(t1))
-        if pieces[k_piece].is_blend:  # it ends at its own last sample, on the next move
-            last = path.s[np.flatnonzero(path.piece_id == k_piece)[-1]]
-            chain.blends.append((index, float(t0), float(timed.time_at(np.array([last]))[0])))
+        if k_piece in blend_end:
+            chain.blends.append((index, float(t0), float(blend_end[k_piece])))
     chain.warnings = _unreachable_speed(robot, pieces, path, checks, options)
     return chain
 
 
-def _tighten(checks: Checks, timed, limits) -> None:
-    """Lower the bounds at the grid points around intervals where a limit slipped."""
-    rv, ra = checks.ratios(timed)
+def _tighten(checks: Checks, ratios, timed, limits) -> None:
+    """Lower the bounds at the grid points around intervals where a limit slipped (`ratios`:
+    checks.ratios(timed))."""
+    rv, ra = ratios
     n_int = len(timed.grid) - 1
     worst_v, worst_a = np.ones(n_int), np.ones(n_int)
     np.maximum.at(worst_v, checks.interval, rv)
@@ -131,33 +136,39 @@ def _tighten(checks: Checks, timed, limits) -> None:
                 limits[key][k : k + 2] = limits[key][k : k + 2] * factor
 
 
-def _overshoot(checks: Checks, timed) -> float:
-    """The uniform time stretch that brings every check point within its limits."""
-    rv, ra = checks.ratios(timed)
+def _overshoot(ratios) -> float:
+    """The uniform time stretch that brings every check point within its limits (`ratios`:
+    checks.ratios(timed))."""
+    rv, ra = ratios
     need = max(float(rv.max()), math.sqrt(max(float(ra.max()), 0.0)))
     return need * (1 + 1e-6) if need > 1.0 else 1.0
 
 
 def _unreachable_speed(robot, pieces, path: ChainPath, checks: Checks, options) -> list[Issue]:
-    """Where the joints cannot move fast enough for the programmed TCP speed (outside blends)."""
+    """Where the joints cannot move fast enough for the programmed TCP speed (outside blends):
+    at the samples inside each Cartesian move's piece."""
     n = robot.dof
+    ends = path.ends
+    starts = np.append(0, ends[:-1] + 1)
+    inner = [(k, a + 1, b) for k, a, b in zip(path.pieces, starts, ends)
+             if pieces[k].cartesian and not pieces[k].is_blend and b - a >= 2]  # samples a+1 .. b-1
+    if not inner:
+        return []
+    with np.errstate(divide="ignore", over="ignore"):
+        sd_max = np.min(path.lim[:, :n] / np.abs(path.at_samples(1)), axis=1)
+    reachable = checks.rates_at(path.s)[0] * sd_max
+    wanted = path.lim[:, 2 * n]
+    short = reachable < wanted * (1 - 1e-3)
     out = []
-    for k in path.pieces:
-        piece, sel = pieces[k], path.piece_id == k
-        if not piece.cartesian or piece.is_blend or sel.sum() < 3:
+    for k, a, b in inner:
+        if not short[a:b].any():
             continue
-        ss, at = path.s[sel][1:-1], path.lim[sel][1:-1]
-        with np.errstate(divide="ignore", over="ignore"):
-            sd_max = np.min(at[:, :n] / np.abs(path.spline(ss, 1)), axis=1)
-        reachable = checks.rates_at(ss)[0] * sd_max
-        wanted = at[:, 2 * n]
-        short = reachable < wanted * (1 - 1e-3)
-        if short.any():
-            worst = float(np.min(reachable[short]))
-            message = (f"programmed speed {1000 * wanted[0]:.0f} mm/s is not reachable: the axes allow only "
-                       f"{1000 * worst:.0f} mm/s on part of the path")
-            if options.strict_speed:
-                raise SpeedNotReachable(message, hint="lower the speed or move the path away from singularities")
-            out.append(Issue("warning", "speed_not_reachable", message, piece.index,
-                             details={"reachable": worst, "programmed": float(wanted[0])}))
+        worst = float(np.min(reachable[a:b][short[a:b]]))
+        piece = pieces[k]
+        message = (f"programmed speed {1000 * wanted[a]:.0f} mm/s is not reachable: the axes allow only "
+                   f"{1000 * worst:.0f} mm/s on part of the path")
+        if options.strict_speed:
+            raise SpeedNotReachable(message, hint="lower the speed or move the path away from singularities")
+        out.append(Issue("warning", "speed_not_reachable", message, piece.index,
+                         details={"reachable": worst, "programmed": float(wanted[a])}))
     return out
