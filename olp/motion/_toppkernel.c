@@ -556,4 +556,27 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_toppkernel",
                                     "The compiled rest-to-rest parametrisation of olp.motion.topp (issue 15).",
                                     -1, methods, NULL, NULL, NULL, NULL};
 
-PyMODINIT_FUNC PyInit__toppkernel(void) { return PyModule_Create(&module); }
+/* the tolerances, for the tests (they hold them to toppra's) */
+static int add_constants(PyObject *mod)
+{
+    const struct { const char *name; double value; } constants[] = {
+        {"LP_TINY", LP_TINY}, {"LP_SMALL", LP_SMALL}, {"VAR_BOUND", VAR_BOUND}, {"LINE_BOUND", LINE_BOUND},
+        {"TINY", PASS_TINY}, {"SMALL", PASS_SMALL}, {"MAX_TRIES", MAX_TRIES},
+    };
+    for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
+        PyObject *value = PyFloat_FromDouble(constants[i].value);
+        if (value == NULL || PyModule_AddObject(mod, constants[i].name, value) < 0) {
+            Py_XDECREF(value);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+PyMODINIT_FUNC PyInit__toppkernel(void)
+{
+    PyObject *mod = PyModule_Create(&module);
+    if (mod != NULL && add_constants(mod) < 0)
+        Py_CLEAR(mod);
+    return mod;
+}
