@@ -137,6 +137,7 @@ def test_the_wheel_installs_headless_into_a_fresh_environment(tmp_path):
                     "olp/data/robots/kuka_kr6_r900_sixx/robot.urdf"):
         assert shipped in names, shipped
     assert [n for n in names if n.startswith("olp/robot/_ikkernel.")], "the compiled IK kernel is not in the wheel"
+    assert [n for n in names if n.startswith("olp/motion/_toppkernel.")], "the compiled topp kernel is not in the wheel"
     requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
     assert "Name: olp-robotics" in meta
     dists = _closure(requires)
@@ -165,10 +166,12 @@ def test_the_wheel_installs_headless_into_a_fresh_environment(tmp_path):
 
     probe = run(str(python), "-c", "import importlib.util as u, olp; print(olp.__file__); "
                 "print([m for m in ('PySide6', 'pyqtgraph', 'OpenGL', 'postprocessors') if u.find_spec(m)]); "
-                "from olp.robot import native; print(native.kernel is not None)")
+                "from olp.robot import native; print(native.kernel is not None); "
+                "from olp.motion import topp; print(topp.kernel is not None)")
     assert probe.returncode == 0, probe.stderr
     assert str(env_dir) in probe.stdout.splitlines()[0] and probe.stdout.splitlines()[1] == "[]"
     assert probe.stdout.splitlines()[2] == "True", "the wheel's IK kernel does not import"
+    assert probe.stdout.splitlines()[3] == "True", "the wheel's topp kernel does not import"
     result = run(olp, "demo-cells", "cells")
     assert result.returncode == 0, result.stderr
     result = run(olp, "check", "cells/collision_demo", "deburr_naive", "--junit", "naive.xml", "--quiet")
