@@ -349,8 +349,8 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
         elif isinstance(t.target, CartesianTarget) and t.target.branch:
             wanted[r] = branch_code(t.target.branch)
     known = np.array([t.joints_sim is not None for t in cart])
-    if solver.closed_form:
-        cands = solver.candidates(flange, np.where(seeded, seeds[:, 3], 0.0))
+    if solver.batched:
+        cands = solver.candidates(flange, np.where(seeded, seeds[:, solver.hint_axis], 0.0))
 
         def solve_rows(rows, s):
             if 2 * len(rows) < n:
@@ -379,7 +379,7 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
         first = min(i for i, _ in planned)
         start = planned[(first, max(k for i, k in planned if i == first))][0]
     _solve_chained(items, cart, solved, found, codes, ~seeded & ~known, start, solve_rows,
-                   walk=not solver.closed_form)
+                   walk=not solver.batched)
     for r, (t, ok, q, code) in enumerate(zip(cart, found.tolist(), solved, codes.tolist())):
         if t.joints_sim is not None:
             t.code = None
