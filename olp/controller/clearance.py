@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from olp.sim.bounds import arm_bounds
+from olp.sim.bounds import pair_rates
 
 BOUND_SLACK = 1e-3  # m: a pair is measured again once its distance bound comes this near the query reach
 LOOK_FURTHER = (0.05, 0.05)  # m: pairs are measured this far beyond the reach, so that they can be left alone
@@ -131,21 +131,8 @@ class PairBounds:
     def __init__(self, world, pairs: list) -> None:
         self.world, self.pairs = world, pairs
         self._key = _world_key(world)
-        bounds = arm_bounds(world.robot)
-        rates = []
-        for pr in pairs:
-            a = pr.a
-            if a.kind == "robot":
-                r = bounds.link_bounds(a.link, a.segment)[0].copy()
-            else:  # a tool or a gripped part, on the flange
-                points = world.body_vertices(a)
-                if a.body in world.gripped:
-                    points = world.gripped[a.body].transform_points(points)
-                r = bounds.coefficients(bounds.flange_to_base(points), a.segment).copy()
-            r[: pr.b.segment] = 0.0  # joints that move both do not move them apart
-            rates.append(r)
         dof = world.robot.dof
-        self.rates = np.array(rates).reshape(len(pairs), dof)
+        self.rates = np.array([pair_rates(world, pr) for pr in pairs]).reshape(len(pairs), dof)
         self.gap = np.full(len(pairs), -math.inf)  # m, distance measured (or a lower bound of it)
         self.at = np.zeros((len(pairs), dof))  # joints it was measured at
         self.further = [LOOK_FURTHER[pr.a.concave or pr.b.concave] for pr in pairs]

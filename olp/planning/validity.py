@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from olp.sim.bounds import arm_bounds
+from olp.sim.bounds import pair_rates
 from olp.sim.world import World
 
 REACH = 0.15  # m: distances are measured exactly up to this; beyond, the boxes' gap bounds them
@@ -35,7 +35,7 @@ class Validity:
         self.thresholds = np.full(len(self.pairs), self.clearance) if thresholds is None \
             else np.minimum(np.asarray(thresholds, float), self.clearance)
         # per pair: no point of pair.a moves relative to pair.b more than r . |dq|
-        self.coefficients = np.array([_pair_coefficients(world, p) for p in self.pairs]).reshape(
+        self.coefficients = np.array([pair_rates(world, p) for p in self.pairs]).reshape(
             len(self.pairs), world.robot.dof)
         self.states = 0  # positions measured (for the report)
 
@@ -117,19 +117,3 @@ class Validity:
                 due[k] = np.inf if lengths[k] <= 0.0 else s + max(spare / lengths[k], 1e-6)
                 if s >= 1.0:
                     due[k] = np.inf
-
-
-def _pair_coefficients(world: World, pair) -> np.ndarray:
-    """r_i (dof,) of pair.a relative to pair.b: joints that move both do not move them apart
-    (as `olp.sim.sweep` bounds it)."""
-    bounds = arm_bounds(world.robot)
-    a = pair.a
-    if a.kind == "robot":
-        r = bounds.link_bounds(a.link, a.segment)[0].copy()
-    else:  # a tool or a gripped part, on the flange
-        points = world.body_vertices(a)
-        if a.body in world.gripped:
-            points = world.gripped[a.body].transform_points(points)
-        r = bounds.coefficients(bounds.flange_to_base(points), a.segment).copy()
-    r[: pair.b.segment] = 0.0
-    return r

@@ -88,6 +88,23 @@ def arm_bounds(robot) -> ArmBounds:
     return ArmBounds(robot)
 
 
+def pair_rates(world, pair) -> np.ndarray:
+    """r_i (dof,) of a checked pair of an `olp.sim.world.World`: how fast each axis can bring
+    pair.a (a robot link, or a tool or gripped part on the flange) towards pair.b; joints that
+    move both do not move them apart."""
+    bounds = arm_bounds(world.robot)
+    a = pair.a
+    if a.kind == "robot":
+        r = bounds.link_bounds(a.link, a.segment)[0].copy()
+    else:  # a tool or a gripped part, on the flange
+        points = world.body_vertices(a)
+        if a.body in world.gripped:
+            points = world.gripped[a.body].transform_points(points)
+        r = bounds.coefficients(bounds.flange_to_base(points), a.segment).copy()
+    r[: pair.b.segment] = 0.0
+    return r
+
+
 @lru_cache(maxsize=16)
 def _link_points(robot) -> dict[str, np.ndarray]:
     urdf = robot.urdf
