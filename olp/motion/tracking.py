@@ -25,7 +25,7 @@ from olp.motion.errors import (
     SingularityOnPath,
 )
 from olp.robot import native
-from olp.robot.batch import singularity_measures, tcp_jacobian, tcp_jacobian_one
+from olp.robot.batch import path_check, singularity_measures, tcp_jacobian, tcp_jacobian_one
 
 NEWTON_TOL = 1e-10  # m and rad: the accuracy the closed form gives, so both routes agree
 NODE_STRIDE = 8  # samples between sequentially solved nodes (samples are a few mm apart)
@@ -254,8 +254,33 @@ def _follow_newton(robot, tcp, tool, q_start, wrist):
 
 
 def _check(robot, q, checks: PathChecks) -> list[tuple[int, int, MotionError]]:
-    problems = []
+    compiled = path_check(robot, q, checks.max_step)
+    if compiled is not None:  # the measures and the first jump and limit in one call
+        rows, jump, limit = compiled
+        measures = {"wrist": rows[:, 0], "shoulder": rows[:, 1], "elbow": rows[:, 2]}
+        near = (rows < np.array([checks.wrist, checks.shoulder, checks.elbow])).any()
+        problems = _singular(robot, measures, checks) if near else []
+        if jump >= 0:
+            problems.append(_jump(robot, q, measures, checks, jump))
+        if limit >= 0:
+            problems.append(_beyond(robot, q, limit))
+        return problems
     measures = singularity_measures(robot, q)
+    problems = _singular(robot, measures, checks)
+    steps = np.abs(np.diff(q, axis=0))
+    jumps = np.flatnonzero(steps.max(axis=1) > checks.max_step)
+    if jumps.size:
+        problems.append(_jump(robot, q, measures, checks, int(jumps[0]) + 1))
+    low, high = q < robot.lower - 1e-9, q > robot.upper + 1e-9
+    bad = np.flatnonzero((low | high).any(axis=1))
+    if bad.size:
+        problems.append(_beyond(robot, q, int(bad[0])))
+    return problems
+
+
+def _singular(robot, measures, checks: PathChecks) -> list[tuple[int, int, MotionError]]:
+    """The first sample closer to a singularity than the checks allow (wrist, then shoulder, then elbow)."""
+    problems = []
     for kind, tol, unit in (("wrist", checks.wrist, "deg"), ("shoulder", checks.shoulder, "mm"),
                             ("elbow", checks.elbow, "deg")):
         close = np.flatnonzero(measures[kind] < tol)
@@ -267,25 +292,25 @@ def _check(robot, q, checks: PathChecks) -> list[tuple[int, int, MotionError]]:
                 hint="move the points away from the singularity, change the orientation, or use PTP",
                 details={"singularity": kind})))
             break
-    steps = np.abs(np.diff(q, axis=0))
-    jumps = np.flatnonzero(steps.max(axis=1) > checks.max_step)
-    if jumps.size:
-        i = int(jumps[0]) + 1
-        axis = int(np.argmax(steps[i - 1]))
-        nearest = min(("wrist", "shoulder", "elbow"),
-                      key=lambda k: measures[k][i] / getattr(checks, k))
-        problems.append((i, 2, SingularityOnPath(
-            f"axis {robot.axis_names[axis]} would jump by {math.degrees(steps[i - 1, axis]):.1f} deg "
-            f"between neighbouring path points (close to the {nearest} singularity)",
-            hint="move the points away from the singularity or use PTP", details={"singularity": nearest})))
-    low, high = q < robot.lower - 1e-9, q > robot.upper + 1e-9
-    bad = np.flatnonzero((low | high).any(axis=1))
-    if bad.size:
-        i = int(bad[0])
-        axis = int(np.flatnonzero(low[i] | high[i])[0])
-        limit = robot.lower[axis] if low[i, axis] else robot.upper[axis]
-        problems.append((i, 4, JointLimitViolated(
-            f"axis {robot.axis_names[axis]} reaches {math.degrees(q[i, axis]):.1f} deg, beyond its limit "
-            f"{math.degrees(limit):.1f} deg", hint="re-teach the points or turn the tool",
-            details={"axis": axis})))
     return problems
+
+
+def _jump(robot, q, measures, checks: PathChecks, i: int) -> tuple[int, int, MotionError]:
+    """Sample i is further from the one before than checks.max_step on some axis."""
+    steps = np.abs(q[i] - q[i - 1])
+    axis = int(np.argmax(steps))
+    nearest = min(("wrist", "shoulder", "elbow"), key=lambda k: measures[k][i] / getattr(checks, k))
+    return (i, 2, SingularityOnPath(
+        f"axis {robot.axis_names[axis]} would jump by {math.degrees(steps[axis]):.1f} deg "
+        f"between neighbouring path points (close to the {nearest} singularity)",
+        hint="move the points away from the singularity or use PTP", details={"singularity": nearest}))
+
+
+def _beyond(robot, q, i: int) -> tuple[int, int, MotionError]:
+    """Sample i is beyond a joint limit (by more than 1e-9)."""
+    low, high = q[i] < robot.lower - 1e-9, q[i] > robot.upper + 1e-9
+    axis = int(np.flatnonzero(low | high)[0])
+    limit = robot.lower[axis] if low[axis] else robot.upper[axis]
+    return (i, 4, JointLimitViolated(
+        f"axis {robot.axis_names[axis]} reaches {math.degrees(q[i, axis]):.1f} deg, beyond its limit "
+        f"{math.degrees(limit):.1f} deg", hint="re-teach the points or turn the tool", details={"axis": axis}))

@@ -1729,6 +1729,119 @@ done:
     return result;
 }
 
+/* -- checking a path (olp.robot.batch.singularity_measures, olp.motion.tracking._check) ---------------- */
+
+/* path_check(q, origins, axes, flange, params, lower, upper, measures): the singularity measures of
+ * batch.singularity_measures for joints q (N, dof) from joint_frames' origins and axes (N, dof, 3) and
+ * flanges (N, 4, 4) into measures (N, 3: wrist rad, shoulder m, elbow rad), and _check's joint tests:
+ * returns (jump, limit), the first sample whose largest step from the one before exceeds max_step and
+ * the first beyond a limit by more than 1e-9 (-1: none; a NaN passes both, as in numpy). params:
+ * [max_step, opw (0/1), the wrist centre in the flange (3), opw s3, opw elbow_stretched, the wrist
+ * angle's constants (3; NaN for fewer than 6 axes)]. The measures are numpy's formulas (within an
+ * ulp or two of them: they are compared with tolerances, not passed on). */
+static PyObject *path_check(PyObject *self, PyObject *args)
+{
+    PyObject *objs[8];
+    if (!PyArg_ParseTuple(args, "OOOOOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5], &objs[6],
+                          &objs[7]))
+        return NULL;
+    Py_buffer views[8];
+    if (get_buffers(objs, views, 8, 1) < 0)
+        return NULL;
+    PyObject *result = NULL;
+    const Py_ssize_t d = sizeof(double);
+    const Py_ssize_t dof = views[5].len / d;
+    const Py_ssize_t n = dof > 0 ? views[0].len / (dof * d) : 0;
+    int floats = 1;
+    for (int i = 0; i < 8; i++)
+        floats &= !strcmp(views[i].format, "d");
+    if (!floats || dof < 3 || n < 1 || views[0].len != n * dof * d || views[1].len != n * dof * 3 * d ||
+        views[2].len != n * dof * 3 * d || views[3].len != n * 16 * d || views[4].len != 10 * d ||
+        views[6].len != dof * d || views[7].len != n * 3 * d) {
+        PyErr_SetString(PyExc_ValueError, "path_check: float64 (N,dof), (N,dof,3) twice, (N,4,4), (10,), (dof,) "
+                                          "twice, (N,3) expected, dof >= 3");
+        goto done;
+    }
+    const double *q = views[0].buf, *org = views[1].buf, *ax = views[2].buf, *fl = views[3].buf, *par = views[4].buf;
+    const double *lower = views[5].buf, *upper = views[6].buf;
+    double *out = views[7].buf;
+    const double max_step = par[0], *w = par + 2;
+    const int opw = par[1] != 0.0, wrist = dof >= 6;
+    Py_ssize_t jump = -1, limit = -1;
+    for (Py_ssize_t k = 0; k < n; k++) {
+        const double *qk = q + k * dof, *o = org + k * dof * 3, *a = ax + k * dof * 3, *f = fl + 16 * k;
+        double centre[3];
+        for (int r = 0; r < 3; r++) {
+            if (opw)
+                centre[r] = f[4 * r + 3] + (f[4 * r] * w[0] + f[4 * r + 1] * w[1] + f[4 * r + 2] * w[2]);
+            else
+                centre[r] = dof >= 5 ? o[12 + r] : f[4 * r + 3];
+        }
+        const double len = sqrt(0.0 + a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        double d1[3], off[3], s = 0.0, sq = 0.0;
+        for (int r = 0; r < 3; r++) {
+            d1[r] = a[r] / len;
+            off[r] = centre[r] - o[r];
+            s += off[r] * d1[r];
+        }
+        for (int r = 0; r < 3; r++) {
+            const double e = off[r] - s * d1[r];
+            sq += e * e;
+        }
+        double elbow;
+        if (opw) {
+            const double v = -par[5] * qk[2] - par[6];
+            elbow = fabs(py_mod(v + PI, 2 * PI) - PI);
+            elbow = fmin(elbow, PI - elbow);
+            if (isnan(v))
+                elbow = v;
+        }
+        else {
+            double up[3], fore[3];
+            for (int r = 0; r < 3; r++) {
+                up[r] = o[6 + r] - o[3 + r];
+                fore[r] = centre[r] - o[6 + r];
+            }
+            const double c = (0.0 + up[0] * fore[0] + up[1] * fore[1] + up[2] * fore[2]) /
+                             (sqrt(0.0 + up[0] * up[0] + up[1] * up[1] + up[2] * up[2]) *
+                              sqrt(0.0 + fore[0] * fore[0] + fore[1] * fore[1] + fore[2] * fore[2]));
+            elbow = isnan(c) ? c : acos(fmin(fabs(c), 1.0));
+        }
+        double wrist_angle = INFINITY;
+        if (wrist) {
+            const double c = cos(qk[4]), sn = sin(qk[4]);
+            const double dot = par[7] * c + par[8] * sn + par[9] * (1 - c);
+            wrist_angle = isnan(dot) ? dot : acos(fmin(fabs(dot), 1.0));
+        }
+        out[3 * k] = wrist_angle;
+        out[3 * k + 1] = sqrt(sq);
+        out[3 * k + 2] = elbow;
+        if (jump < 0 && k > 0) {
+            double most = 0.0;
+            int nan = 0;
+            for (Py_ssize_t j = 0; j < dof; j++) {
+                const double step = fabs(qk[j] - qk[j - dof]);
+                nan |= isnan(step);
+                most = step > most ? step : most;
+            }
+            if (!nan && most > max_step)
+                jump = k;
+        }
+        if (limit < 0) {
+            for (Py_ssize_t j = 0; j < dof; j++) {
+                if (qk[j] < lower[j] - 1e-9 || qk[j] > upper[j] + 1e-9) {
+                    limit = k;
+                    break;
+                }
+            }
+        }
+    }
+    result = Py_BuildValue("nn", jump, limit);
+done:
+    release_buffers(views, 8);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"kernel", (PyCFunction)(void (*)(void))make_kernel, METH_VARARGS | METH_KEYWORDS,
      "kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None): the "
@@ -1757,6 +1870,9 @@ static PyMethodDef methods[] = {
      "chain_frames(steps, q, origins, axes, flange): batch.joint_frames into origins, axes and flange."},
     {"follow_track", follow_track, METH_VARARGS,
      "follow_track(sols, q_start, q): tracking._follow_closed_form on the batch IK's answer: q, (branch, lost, flip)."},
+    {"path_check", path_check, METH_VARARGS,
+     "path_check(q, origins, axes, flange, params, lower, upper, measures): batch.singularity_measures into measures "
+     "and tracking._check's first jump and limit sample."},
     {NULL, NULL, 0, NULL},
 };
 

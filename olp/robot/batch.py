@@ -216,6 +216,32 @@ def singularity_measures(robot, q: np.ndarray) -> dict[str, np.ndarray]:
     return {"wrist": wrist_angle(robot, q), "shoulder": shoulder, "elbow": elbow}
 
 
+def path_check(robot, q: np.ndarray, max_step: float):
+    """`singularity_measures` of joints q (N, dof) as columns (N, 3: wrist, shoulder, elbow) and the first sample whose largest step from the
+    one before exceeds `max_step` and the first beyond a joint limit by more than 1e-9 (-1: none), in
+    one compiled call after the chain walk (native.kernel.path_check: the same formulas, the measures
+    within an ulp or two of numpy's); None where the kernel is not there (or takes no such q)."""
+    kernel = native.kernel
+    q = np.asarray(q, dtype=float)
+    if kernel is None or q.ndim != 2 or q.shape[1] != robot.dof or robot.dof < 3 or not len(q):
+        return None
+    origins, axes, flange = joint_frames(robot.chain, q)
+    measures = np.empty((len(q), 3))
+    jump, limit = kernel.path_check(np.ascontiguousarray(q), origins, axes, flange, _check_params(robot, max_step),
+                                    np.ascontiguousarray(robot.lower, dtype=float),
+                                    np.ascontiguousarray(robot.upper, dtype=float), measures)
+    return measures, jump, limit
+
+
+def _check_params(robot, max_step: float) -> np.ndarray:
+    """path_check's constants: max_step, OPW or not, the wrist centre in the flange, s3, the
+    stretched elbow's angle, the wrist angle's three constants."""
+    opw = robot.opw
+    wrist = _prepared(robot.chain).wrist or (math.nan,) * 3
+    arm = (1.0, *opw.wrist_in_flange, opw.s3, opw.elbow_stretched) if opw is not None else (0.0,) * 6
+    return np.array([max_step, *arm, *wrist], dtype=float)
+
+
 def segment_frames(chain, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotations (N, dof, 3, 3) and origins (N, dof, 3) of the frame each joint moves (after its
     motion), in the robot base frame, for joints q (N, dof)."""

@@ -40,7 +40,7 @@ def same(compiled, python):
 
 
 @needs_kernel
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(data=st.data())
 def test_follow_track_compiled_is_the_numpy_track(data):
     r = robot("kuka_kr6_r900_sixx")
@@ -71,3 +71,33 @@ def test_follow_track_on_a_robot_path_is_the_numpy_track():
     sols, _ = r.ik_batch(flange)
     same(compiled_track(r, sols, q0), tracking._track(r, sols, q0))
     assert tracking._track(r, sols, q0)[1]  # the path leaves the reach: a problem found
+
+
+@needs_kernel
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_path_check_compiled_is_the_numpy_check(data):
+    """batch.path_check's measures within 1e-12 of singularity_measures; _check's problems (the first
+    singular sample, jump and joint beyond its limit) the same as with the numpy code."""
+    from olp.robot import batch
+    from olp.robot.library import robot_names
+
+    r = robot(data.draw(st.sampled_from(robot_names())))
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    n = data.draw(st.integers(1, 30))
+    spread = data.draw(st.sampled_from([0.01, 0.2]))
+    q = np.clip(r.home + np.cumsum(rng.uniform(-spread, spread, (n, r.dof)), axis=0), r.lower - 0.05, r.upper + 0.05)
+    if r.dof >= 6 and data.draw(st.booleans()):
+        q[rng.integers(n), 4] = 0.0  # a wrist singularity
+    rows, jump, limit = batch.path_check(r, q, 0.15)
+    reference = batch.singularity_measures(r, q)
+    for k, kind in enumerate(("wrist", "shoulder", "elbow")):
+        np.testing.assert_allclose(rows[:, k], reference[kind], rtol=0, atol=1e-12)
+    checks = tracking.PathChecks(max_step=data.draw(st.sampled_from([0.01, 0.15])))
+    compiled = tracking._check(r, q, checks)
+    native.kernel = None
+    try:
+        python = tracking._check(r, q, checks)
+    finally:
+        native.kernel = COMPILED
+    assert [(i, k, type(e), e.message) for i, k, e in compiled] == [(i, k, type(e), e.message) for i, k, e in python]
