@@ -395,6 +395,87 @@ static int passes(Solver *S, double *lo, double *hi, double *xs)
     return DONE;
 }
 
+/* -- s(t) --------------------------------------------------------------------------------------- */
+
+/* Parametrisation's constant s'' between grid points (u, n of them) and the times of the grid
+ * points (n + 1), numpy's operations: (sd1^2 - sd0^2) / (2 ds) and the running sum of
+ * 2 ds / (sd0 + sd1) from 0 */
+static void parametrisation(const double *grid, Py_ssize_t n, const double *sd, double *u, double *times)
+{
+    double sum = 0.0;
+    times[0] = 0.0;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const double ds = grid[i + 1] - grid[i];
+        u[i] = (sd[i + 1] * sd[i + 1] - sd[i] * sd[i]) / (2.0 * ds);
+        const double dt = 2.0 * ds / (sd[i] + sd[i + 1]);
+        sum = i == 0 ? dt : sum + dt;
+        times[i + 1] = sum;
+    }
+    u[n] = NAN; /* (not one of them) */
+}
+
+/* numpy's maximum and minimum: NaN from either side, the second where they are equal */
+static double np_max(double a, double b) { return isnan(a) || a > b ? a : b; }
+static double np_min(double a, double b) { return isnan(a) || a < b ? a : b; }
+
+/* numpy's searchsorted(a, key, side="right") - 1 clipped to [0, last]: the interval of key */
+static Py_ssize_t interval_of(const double *a, Py_ssize_t n, double key, Py_ssize_t last)
+{
+    Py_ssize_t lo = 0, hi = n;
+    while (lo < hi) {
+        const Py_ssize_t mid = lo + (hi - lo) / 2;
+        if (key < a[mid])
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    const Py_ssize_t i = lo - 1;
+    return i < 0 ? 0 : i > last ? last : i;
+}
+
+/* Parametrisation.at, rates_at, time_at: one of these on k points */
+enum { AT = 0, RATES_AT = 1, TIME_AT = 2 };
+
+static void evaluate(int what, const double *grid, const double *sd, const double *u, const double *times,
+                     Py_ssize_t n, double scale, double scale2, const double *in, Py_ssize_t k, double *out)
+{
+    double *o0 = out, *o1 = out + k, *o2 = out + 2 * k;
+    for (Py_ssize_t j = 0; j < k; j++) {
+        if (what == AT) { /* s, s', s'' at times t */
+            const double tau = in[j] / scale;
+            const Py_ssize_t i = interval_of(times, n + 1, tau, n - 1);
+            const double dt = tau - times[i];
+            const double s = grid[i] + sd[i] * dt + 0.5 * u[i] * dt * dt;
+            o0[j] = np_min(s, grid[n]);
+            o1[j] = np_max(sd[i] + u[i] * dt, 0.0) / scale;
+            o2[j] = u[i] / scale2;
+        }
+        else if (what == RATES_AT) { /* s', s'' at path positions s */
+            const double s = in[j];
+            const Py_ssize_t i = interval_of(grid, n + 1, s, n - 1);
+            const double x = np_max(sd[i] * sd[i] + 2.0 * u[i] * (s - grid[i]), 0.0);
+            o0[j] = sqrt(x) / scale;
+            o1[j] = u[i] / scale2;
+        }
+        else { /* the time at path positions s */
+            const double s = in[j];
+            const Py_ssize_t i = interval_of(grid, n + 1, s, n - 1);
+            const double ds = s - grid[i], v0 = sd[i], ui = u[i];
+            double dt = 0.0;
+            if (ds > 0) {
+                if (fabs(ui) > 1e-12) {
+                    const double disc = sqrt(np_max(v0 * v0 + 2.0 * ui * ds, 0.0));
+                    dt = (disc - v0) / ui;
+                }
+                else {
+                    dt = ds / np_max(v0, 1e-300);
+                }
+            }
+            o0[j] = (times[i] + dt) * scale;
+        }
+    }
+}
+
 /* -- the call ----------------------------------------------------------------------------------- */
 
 static int float_buffer(PyObject *obj, Py_buffer *view, int writable)
@@ -441,7 +522,7 @@ static PyObject *rest_to_rest(PyObject *self, PyObject *args)
     if (cv->ndim != 3 || xv->ndim != 1 || xv->shape[0] != intervals + 1 || intervals < 1 || k < 1 || dof < 1 ||
         2 * m > 64 || points < 2 || xmv->ndim != 1 || xmv->shape[0] != points || amv->ndim != 2 ||
         amv->shape[0] != points || amv->shape[1] != m || prv->ndim != 1 || prv->shape[0] != points ||
-        pdv->ndim != 1 || pdv->shape[0] != points || ov->ndim != 1 || ov->shape[0] != points)
+        pdv->ndim != 1 || pdv->shape[0] != points || ov->ndim != 2 || ov->shape[0] != 3 || ov->shape[1] != points)
         goto done;
     const double *c = cv->buf, *x = xv->buf, *grid = gv->buf, *x_max = xmv->buf, *a_max = amv->buf,
                  *p_rate = prv->buf, *p_rate_d = pdv->buf;
@@ -535,6 +616,8 @@ static PyObject *rest_to_rest(PyObject *self, PyObject *args)
         for (Py_ssize_t i = 0; i <= n; i++)
             sd[i] = sqrt(xs[i]);
     }
+    if (status == DONE) /* and Parametrisation's u and times from them */
+        parametrisation(grid, n, sd, sd + points, sd + 2 * points);
     Py_END_ALLOW_THREADS
     free(block);
     free(order);
@@ -544,11 +627,53 @@ done:
     return PyLong_FromLong(status);
 }
 
+/* evaluate(what, grid, sd, u, times, scale, scale2, points, out): AT, RATES_AT or TIME_AT at the
+ * points into the rows of out ((3, k), (2, k) or (1, k)); False where the arrays are not ones the
+ * kernel takes (then the caller runs numpy) */
+static PyObject *evaluate_call(PyObject *self, PyObject *args)
+{
+    (void)self;
+    int what;
+    double scale, scale2;
+    PyObject *objs[6];
+    if (!PyArg_ParseTuple(args, "iOOOOddOO", &what, &objs[0], &objs[1], &objs[2], &objs[3], &scale, &scale2,
+                          &objs[4], &objs[5]))
+        return NULL;
+    Py_buffer views[6];
+    int held = 0;
+    for (; held < 6; held++) {
+        if (float_buffer(objs[held], &views[held], held == 5) < 0)
+            break;
+    }
+    int ok = 0;
+    if (held < 6) {
+        PyErr_Clear();
+        goto done;
+    }
+    const Py_ssize_t points = views[0].len / (Py_ssize_t)sizeof(double), n = points - 1;
+    const Py_ssize_t k = views[4].len / (Py_ssize_t)sizeof(double);
+    const Py_ssize_t rows = what == AT ? 3 : what == RATES_AT ? 2 : 1;
+    if (what < AT || what > TIME_AT || n < 1 || views[1].len != views[0].len || views[2].len < n * (Py_ssize_t)sizeof(double) ||
+        views[3].len != views[0].len || views[5].len != rows * k * (Py_ssize_t)sizeof(double))
+        goto done;
+    evaluate(what, views[0].buf, views[1].buf, views[2].buf, views[3].buf, n, scale, scale2, views[4].buf, k,
+             views[5].buf);
+    ok = 1;
+done:
+    for (int i = 0; i < held; i++)
+        PyBuffer_Release(&views[i]);
+    return PyBool_FromLong(ok);
+}
+
 static PyMethodDef methods[] = {
     {"rest_to_rest", rest_to_rest, METH_VARARGS,
      "rest_to_rest(c, x, extrapolate, grid, length, x_max, a_max, p_rate, p_rate_d, out): topp.parametrise's "
-     "grid velocities s' into out; 0 done, 1 not controllable, 2 the forward pass gave up (NaNs), 3 a bad "
-     "grid, 4 arrays the kernel does not take."},
+     "grid velocities s' into out[0] (and, when done, Parametrisation's u and times into out[1, :-1] and "
+     "out[2]); 0 done, 1 not controllable, 2 the forward pass gave up (NaNs), 3 a bad grid, 4 arrays the "
+     "kernel does not take."},
+    {"evaluate", evaluate_call, METH_VARARGS,
+     "evaluate(what, grid, sd, u, times, scale, scale2, points, out): Parametrisation.at (0), rates_at (1) "
+     "or time_at (2) into the rows of out; False where the arrays are not ones the kernel takes."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -116,9 +116,10 @@ def _constraint_classes():
 
 def parametrise(path: ChainPath, grid, limits, robot) -> Parametrisation:
     grid = np.array(grid, dtype=float)
-    sd = compiled_rest_to_rest(path, grid, limits)
-    if sd is NotImplemented:
-        sd = toppra_rest_to_rest(path, grid, limits, robot)
+    status, solved = _compiled(path, grid, limits)
+    if status == DONE and np.isfinite(solved[2, -1]):  # (else numpy's warnings of a standstill)
+        return Parametrisation(grid, solved[0], solved[1, :-1], solved[2])
+    sd = toppra_rest_to_rest(path, grid, limits, robot) if status == NOT_TAKEN else _solution(status, solved)
     if sd is None or np.any(~np.isfinite(sd)):
         raise SpeedNotReachable("no motion along the path keeps within the robot's limits",
                                 hint="the path probably runs too close to a singularity")
@@ -147,19 +148,28 @@ def compiled_rest_to_rest(path: ChainPath, grid: np.ndarray, limits):
     """`toppra_rest_to_rest` in one call of the compiled kernel: the grid velocities s', None where
     the path is not controllable, NaNs from where the forward pass gives up; NotImplemented where
     there is no kernel or it does not take the arrays (then toppra runs)."""
+    status, solved = _compiled(path, grid, limits)
+    return NotImplemented if status == NOT_TAKEN else _solution(status, solved)
+
+
+def _compiled(path: ChainPath, grid: np.ndarray, limits) -> tuple[int, np.ndarray | None]:
+    """The kernel's status and its rows: s' at the grid points, then (when done) Parametrisation's
+    u (all but the last entry) and times."""
     k = kernel
     spline = path.spline
     if k is None or not isinstance(spline.extrapolate, bool):  # (not 'periodic')
-        return NotImplemented
-    sd = np.empty(len(grid))
+        return NOT_TAKEN, None
+    solved = np.empty((3, len(grid)))
     status = k.rest_to_rest(spline.c, spline.x, spline.extrapolate, grid, path.length, limits["x_max"],
-                            limits["a_max"], limits["p_rate"], limits["p_rate_d"], sd)
-    if status == NOT_TAKEN:
-        return NotImplemented
+                            limits["a_max"], limits["p_rate"], limits["p_rate_d"], solved)
     if status == BAD_GRID:
         _check_grid(path, grid)  # (raises)
-        return NotImplemented
-    return None if status == NOT_CONTROLLABLE else sd
+        return NOT_TAKEN, None
+    return status, solved
+
+
+def _solution(status: int, solved: np.ndarray):
+    return None if status == NOT_CONTROLLABLE else solved[0]
 
 
 def rest_to_rest(solver) -> np.ndarray | None:
@@ -222,13 +232,18 @@ def rest_to_rest(solver) -> np.ndarray | None:
 
 
 class Parametrisation:
-    """s(t) with constant s'' between grid points, from the grid velocities (toppra's output)."""
+    """s(t) with constant s'' between grid points, from the grid velocities (toppra's output). The
+    compiled kernel computes u and times with the solve (numpy's operations, the same numbers) and
+    evaluates s(t), s'(s) and t(s); numpy does where there is no kernel."""
 
-    def __init__(self, grid: np.ndarray, sd: np.ndarray) -> None:
+    def __init__(self, grid: np.ndarray, sd: np.ndarray, u: np.ndarray | None = None,
+                 times: np.ndarray | None = None) -> None:
         self.grid, self.sd = grid, sd
-        ds = np.diff(grid)
-        self.u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
-        self.times = np.concatenate([[0.0], np.cumsum(2.0 * ds / (sd[:-1] + sd[1:]))])
+        if u is None or times is None:
+            ds = np.diff(grid)
+            u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+            times = np.concatenate([[0.0], np.cumsum(2.0 * ds / (sd[:-1] + sd[1:]))])
+        self.u, self.times = u, times
         self.scale = 1.0
 
     @property
@@ -238,7 +253,24 @@ class Parametrisation:
     def slow_down(self, factor: float) -> None:
         self.scale *= max(1.0, factor)
 
+    def _compiled(self, what: int, points, rows: int):
+        """The kernel's evaluation at the points (rows of results shaped like them), or None."""
+        k = kernel
+        if k is None:
+            return None
+        points = np.asarray(points, dtype=float)
+        out = np.empty((rows, points.size))
+        if not k.evaluate(what, self.grid, self.sd, self.u, self.times, self.scale, self.scale**2,
+                          np.ascontiguousarray(points).reshape(-1), out):
+            return None
+        if points.ndim == 0:
+            return tuple(row[0] for row in out)
+        return tuple(row.reshape(points.shape) for row in out)
+
     def at(self, t):
+        compiled = self._compiled(0, t, 3)
+        if compiled is not None:
+            return compiled
         tau = np.asarray(t, dtype=float) / self.scale
         i = np.clip(np.searchsorted(self.times, tau, side="right") - 1, 0, len(self.u) - 1)
         dt = tau - self.times[i]
@@ -248,12 +280,18 @@ class Parametrisation:
 
     def rates_at(self, s) -> tuple[np.ndarray, np.ndarray]:
         """s' and s'' at path positions s (s'^2 is linear in s between grid points)."""
+        compiled = self._compiled(1, s, 2)
+        if compiled is not None:
+            return compiled
         s = np.asarray(s, dtype=float)
         i = np.clip(np.searchsorted(self.grid, s, side="right") - 1, 0, len(self.u) - 1)
         x = np.maximum(self.sd[i] ** 2 + 2.0 * self.u[i] * (s - self.grid[i]), 0.0)
         return np.sqrt(x) / self.scale, self.u[i] / self.scale**2
 
     def time_at(self, s) -> np.ndarray:
+        compiled = self._compiled(2, s, 1)
+        if compiled is not None:
+            return compiled[0]
         s = np.asarray(s, dtype=float)
         i = np.clip(np.searchsorted(self.grid, s, side="right") - 1, 0, len(self.u) - 1)
         ds = s - self.grid[i]

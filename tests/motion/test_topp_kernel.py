@@ -105,6 +105,11 @@ def test_the_compiled_solve_is_toppras_to_the_bit(chain):
         compiled = topp.compiled_rest_to_rest(path, grid, limits)
     assert compiled is not NotImplemented
     assert same(compiled, reference), (outcome(compiled), outcome(reference), compiled, reference)
+    status, solved = topp._compiled(path, grid, limits)
+    if status == topp.DONE:  # Parametrisation's u and times too
+        with np.errstate(all="ignore"):
+            numpy = topp.Parametrisation(grid, reference)
+        assert same(solved[1, :-1], numpy.u) and same(solved[2], numpy.times)
 
 
 @needs_kernel
@@ -127,6 +132,63 @@ def test_where_the_forward_pass_gives_up_or_the_path_is_not_controllable_as_topp
         if len(found) == 3 and min(found.values()) == 6:
             break
     assert found == {"done": 6, "not controllable": 6, "gave up": 6}, found
+
+
+# -- s(t) ----------------------------------------------------------------------------------------
+
+
+@st.composite
+def parametrisations(draw):
+    """A Parametrisation from random grid velocities (zeros among them: standstills inside, rest at
+    the ends or not), slowed down or not, and points to evaluate it at: inside, outside, on the
+    grid points and their times, NaN."""
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    n = draw(st.integers(2, 20))
+    grid = np.concatenate([[0.0], np.cumsum(rng.uniform(1e-3, 1.0, n - 1))])
+    sd = rng.uniform(0.0, 2.0, n) * rng.choice([0.0, 1.0], n, p=[0.1, 0.9])
+    if draw(st.booleans()):
+        sd[0] = sd[-1] = 0.0
+    sd[rng.integers(n - 1) + np.array([0, 1])] = rng.uniform(0.1, 1.0, 2)  # one interval that moves
+    with np.errstate(all="ignore"):
+        timed = topp.Parametrisation(grid, sd)
+    timed.slow_down(draw(st.sampled_from([1.0, 1.0 + 1e-6, 1.37, 3.0])))
+    finite = timed.times[np.isfinite(timed.times)]
+    edges = np.concatenate([grid, finite * timed.scale, [-1.0, grid[-1] + 1.0, math.nan, 0.0, -0.0]])
+    points = np.concatenate([rng.uniform(-0.1, 1.1, draw(st.integers(0, 40))) * grid[-1], edges])
+    return timed, rng.permutation(points)
+
+
+@needs_kernel
+@settings(max_examples=120, deadline=None)
+@given(parametrisations())
+def test_the_compiled_evaluations_of_s_t_are_numpys_to_the_bit(case):
+    timed, points = case
+    with np.errstate(all="ignore"):
+        compiled = timed.at(points), timed.rates_at(points), (timed.time_at(points),)
+        topp.kernel = None
+        try:
+            numpy = timed.at(points), timed.rates_at(points), (timed.time_at(points),)
+        finally:
+            topp.kernel = COMPILED
+    for name, ours, theirs in zip(("at", "rates_at", "time_at"), compiled, numpy):
+        for k, (a, b) in enumerate(zip(ours, theirs)):
+            assert same(a, b), (name, k, a, b)
+
+
+@needs_kernel
+def test_the_evaluations_keep_the_points_shape():
+    path, grid, limits = _line(points=5)
+    timed = topp.parametrise(path, grid, limits, None)
+    s, sd, sdd = timed.at(np.full((2, 3), 0.2))
+    assert s.shape == sd.shape == sdd.shape == (2, 3)
+    assert timed.time_at(np.array([[0.5]])).shape == (1, 1)
+    scalar = timed.rates_at(0.5)
+    topp.kernel = None
+    try:
+        assert [type(v) for v in scalar] == [type(v) for v in timed.rates_at(0.5)]
+        assert scalar == timed.rates_at(0.5)
+    finally:
+        topp.kernel = COMPILED
 
 
 # -- grids and arrays ---------------------------------------------------------------------------
