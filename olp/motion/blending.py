@@ -27,6 +27,7 @@ from olp.geometry import matrix_to_quat, quat_slerp, quat_to_matrix
 from olp.motion.base import MoveLimits, MovePath
 from olp.issues import Issue
 from olp.motion.errors import MotionError
+from olp.motion.rows import row_norms
 from olp.motion.tracking import follow_path
 from olp.robot.batch import flange_poses
 
@@ -34,6 +35,7 @@ MIN_ZONE = 1e-5  # m: smaller zones blend nothing
 SHRINK = 0.8  # factor per try when a joint-space blend pokes out of its sphere
 SHRINK_TRIES = 12
 ZONE_SLACK = 1e-6  # m: joint-space blend ends come from interpolated joints, exact to about 1e-9
+_SUBSTEPS = np.arange(17.0)  # of a crossing's bracket (np.linspace(lo, hi, 17))
 
 
 @dataclass(frozen=True)
@@ -78,18 +80,20 @@ def wants_blend(instruction) -> bool:
 def _crossing(dist_fn, lo: float, hi: float, radius: float, rising: bool) -> float:
     """u in [lo, hi] (a bracket one sample wide) where the distance crosses `radius`; rising:
     from inside to outside. Sixteen sub-steps, then linear between the two around the crossing."""
-    u = np.linspace(lo, hi, 17)
+    u = _SUBSTEPS * ((hi - lo) / 16) + lo  # np.linspace(lo, hi, 17), its arithmetic
+    u[-1] = hi
     d = dist_fn(u)
     outside = d > radius
     k = int(np.argmax(outside)) if rising else int(len(u) - 1 - np.argmax(outside[::-1]))
     i, j = (max(k - 1, 0), k) if rising else (k, min(k + 1, len(u) - 1))
-    if d[j] == d[i]:
-        return float(u[i])
-    return float(np.clip(u[i] + (radius - d[i]) * (u[j] - u[i]) / (d[j] - d[i]), u[i], u[j]))
+    (ui, uj), (di, dj) = u[[i, j]].tolist(), d[[i, j]].tolist()
+    if dj == di:
+        return ui
+    return min(max(ui + (radius - di) * (uj - ui) / (dj - di), ui), uj)
 
 
 def _distance(move: MovePath, robot, corner):
-    return lambda u: np.linalg.norm(move.position_at(u, robot) - corner, axis=1)
+    return lambda u: row_norms(move.position_at(u, robot) - corner)
 
 
 def plan_corner(robot, a: MovePath, b: MovePath, warnings: list) -> Corner | None:
@@ -102,14 +106,15 @@ def plan_corner(robot, a: MovePath, b: MovePath, warnings: list) -> Corner | Non
         u_a = 1.0 - fraction / 2.0
         if b.kind == "joint":
             return Corner(u_a, fraction / 2.0, None, in_space)
-        zone = float(dist_a(np.array([u_a]))[0])
+        zone, half_a = dist_a(np.array([u_a, 0.5])).tolist()
         if zone < MIN_ZONE:
             return None
-    d_a = np.linalg.norm(a.tcp[:, :3, 3] - corner, axis=1)
-    d_b = np.linalg.norm(b.tcp[:, :3, 3] - corner, axis=1)
-    half_a, half_b = float(dist_a(np.array([0.5]))[0]), float(dist_b(np.array([0.5]))[0])
-    reach_a = max(d_a[a.u >= 0.5].max(initial=0.0), half_a)
-    reach_b = max(d_b[b.u <= 0.5].max(initial=0.0), half_b)
+    else:
+        half_a = float(dist_a(np.array([0.5]))[0])
+    d_a, d_b = row_norms(a.tcp[:, :3, 3] - corner), row_norms(b.tcp[:, :3, 3] - corner)
+    half_b = float(dist_b(np.array([0.5]))[0])
+    reach_a = max(float(d_a[a.u >= 0.5].max(initial=0.0)), half_a)
+    reach_b = max(float(d_b[b.u <= 0.5].max(initial=0.0)), half_b)
     radius = min(zone, reach_a, reach_b)
     if radius < MIN_ZONE:
         _warn(warnings, a, "zone_ignored", "the zone cannot round this corner: the TCP barely moves; "
@@ -118,21 +123,24 @@ def plan_corner(robot, a: MovePath, b: MovePath, warnings: list) -> Corner | Non
     if radius < zone * (1 - 1e-6) and not fraction:
         _warn(warnings, a, "zone_shrunk", f"zone shrunk from {1000 * zone:.1f} mm to {1000 * radius:.1f} mm: "
               "it was larger than half of a neighbouring move", zone=zone, radius=radius)
-    return _corner_at(a, b, radius, dist_a, dist_b, in_space, (half_a, half_b))
+    return _corner_at(a, b, radius, dist_a, dist_b, in_space, (half_a, half_b), (d_a, d_b))
 
 
-def _corner_at(a, b, radius, dist_a, dist_b, in_space, halves=None) -> Corner:
-    """Entry into the zone on the second half of a, exit on the first half of b."""
+def _corner_at(a, b, radius, dist_a, dist_b, in_space, halves=None, samples=None) -> Corner:
+    """Entry into the zone on the second half of a, exit on the first half of b (`halves`: the
+    distances from the corner at u = 0.5, `samples`: at the samples of a and b, if known)."""
     if halves is None:
         halves = (float(dist_a(np.array([0.5]))[0]), float(dist_b(np.array([0.5]))[0]))
+    if samples is None:
+        samples = row_norms(a.tcp[:, :3, 3] - a.corner), row_norms(b.tcp[:, :3, 3] - a.corner)
     half_a = a.u > 0.5
     u = np.concatenate([[0.5], a.u[half_a]])
-    d = np.concatenate([[halves[0]], np.linalg.norm(a.tcp[half_a, :3, 3] - a.corner, axis=1)])
+    d = np.concatenate([[halves[0]], samples[0][half_a]])
     out = np.flatnonzero(d > radius)
     u_a = 0.5 if not out.size or out[-1] == len(u) - 1 else _crossing(dist_a, u[out[-1]], u[out[-1] + 1], radius, False)
     half_b = b.u < 0.5
     u = np.concatenate([b.u[half_b], [0.5]])
-    d = np.concatenate([np.linalg.norm(b.tcp[half_b, :3, 3] - a.corner, axis=1), [halves[1]]])
+    d = np.concatenate([samples[1][half_b], [halves[1]]])
     out = np.flatnonzero(d > radius)
     u_b = 0.5 if not out.size or out[0] == 0 else _crossing(dist_b, u[out[0] - 1], u[out[0]], radius, True)
     return Corner(max(u_a, 0.5), min(u_b, 0.5), radius, in_space)
@@ -153,18 +161,22 @@ def blend(robot, a: MovePath, b: MovePath, corner: Corner, options, warnings: li
     """The blend piece (both end samples included), with the corner it used (perhaps shrunk);
     None if a joint-space blend does not fit into any zone (the robot stops at the corner)."""
     radius = corner.radius
+    halves = samples = None  # the distances _corner_at needs: computed once if the zone shrinks
     for _ in range(SHRINK_TRIES):
         piece = _blend_piece(robot, a, b, corner, options)
         if corner.in_space or corner.radius is None:
             return corner, piece
-        spread = np.linalg.norm(piece.tcp[:, :3, 3] - a.corner, axis=1).max()
+        spread = row_norms(piece.tcp[:, :3, 3] - a.corner).max()
         if spread <= corner.radius + ZONE_SLACK:
             if corner.radius < radius:
                 _warn(warnings, a, "zone_shrunk", f"zone shrunk from {1000 * radius:.1f} mm to "
                       f"{1000 * corner.radius:.1f} mm: the joint-space blend would leave it", radius=corner.radius)
             return corner, piece
-        corner = _corner_at(a, b, corner.radius * SHRINK, _distance(a, robot, a.corner),
-                            _distance(b, robot, a.corner), False)
+        if halves is None:
+            dist_a, dist_b = _distance(a, robot, a.corner), _distance(b, robot, a.corner)
+            halves = float(dist_a(np.array([0.5]))[0]), float(dist_b(np.array([0.5]))[0])
+            samples = row_norms(a.tcp[:, :3, 3] - a.corner), row_norms(b.tcp[:, :3, 3] - a.corner)
+        corner = _corner_at(a, b, corner.radius * SHRINK, dist_a, dist_b, False, halves, samples)
     _warn(warnings, a, "zone_ignored", "no joint-space blend fits into the zone: the robot stops exactly")
     return None
 
@@ -186,7 +198,8 @@ def _blend_piece(robot, a: MovePath, b: MovePath, c: Corner, options) -> Piece:
     ta, tb = a.geometry.matrices(ua), b.geometry.matrices(ub)
     tcp = np.zeros_like(ta)
     tcp[:, :3, 3] = (1 - w)[:, None] * ta[:, :3, 3] + w[:, None] * tb[:, :3, 3]
-    tcp[:, :3, :3] = quat_to_matrix(quat_slerp(matrix_to_quat(ta[:, :3, :3]), matrix_to_quat(tb[:, :3, :3]), w))
+    quats = matrix_to_quat(np.concatenate([ta[:, :3, :3], tb[:, :3, :3]]))  # both ends' in one call
+    tcp[:, :3, :3] = quat_to_matrix(quat_slerp(quats[:m], quats[m:], w))
     tcp[:, 3, 3] = 1.0
     try:
         q = follow_path(robot, tcp, a.tool, a.q_at(c.u_a), sigma, checks=options.checks)

@@ -20,6 +20,7 @@ import numpy as np
 
 from olp.motion.blending import Piece
 from olp.motion.curves import joined_spline
+from olp.motion.rows import row_max, row_min, row_norms
 from olp.robot.batch import tcp_jacobian
 
 GRID_PER_CHAIN = 40  # grid intervals over a chain, at least ...
@@ -56,11 +57,12 @@ def piece_limits(robot, pieces, override) -> np.ndarray:
 
 
 def spline_terms(c: np.ndarray, z: np.ndarray, orders) -> list[np.ndarray]:
-    """Derivatives `orders` of the polynomials with coefficients c (k, N, d; highest power first)
-    at the offsets z (N,) from their breakpoints, term by term as scipy's PPoly evaluation sums
-    them (c * z^p * p!/(p - nu)!, the powers built up by multiplication, from 0): the same numbers."""
+    """Derivatives `orders` of the polynomials with coefficients c (k, ...; highest power first)
+    at the offsets z from their breakpoints (z broadcast against c[0]), term by term as scipy's
+    PPoly evaluation sums them (c * z^p * p!/(p - nu)!, the powers built up by multiplication,
+    from 0): the same numbers."""
     k = c.shape[0]
-    powers = [None, z[:, None]]  # z^0 (a factor 1, left out), z^1, ...
+    powers = [None, z]  # z^0 (a factor 1, left out), z^1, ...
     for _ in range(2, k):
         powers.append(powers[-1] * powers[1])
     out = []
@@ -81,7 +83,7 @@ class ChainPath:
         q = np.vstack([p.q for p in pieces])
         sizes = [len(p.q) for p in pieces]
         piece_id = np.repeat(np.arange(len(pieces)), sizes)
-        step = np.linalg.norm(np.diff(q, axis=0), axis=1)
+        step = row_norms(np.diff(q, axis=0))
         keep = step > 1e-9
         first = np.cumsum([0] + sizes)[:-1]
         # the pieces' own unit tangents where they are exact: blend ends (on the moves) and chain ends
@@ -95,10 +97,12 @@ class ChainPath:
             at = np.cumsum(keep) - 1  # index of each kept sample among the kept ones
             slopes = {int(at[j]): t for j, t in slopes.items() if keep[j]}
             q, piece_id = q[keep], piece_id[keep]
-            step = np.linalg.norm(np.diff(q, axis=0), axis=1)
+            step = row_norms(np.diff(q, axis=0))
         self.q, self.piece_id = q, piece_id
         self.owner = np.array([p.index for p in pieces])[piece_id]
-        self.lim = piece_limits(robot, pieces, override)[piece_id]
+        rows = piece_limits(robot, pieces, override)
+        self.lim = np.take(rows, piece_id, axis=0)
+        self.lim_by_axis = np.take(np.ascontiguousarray(rows.T), piece_id, axis=1)  # (L, N)
         self.s = np.concatenate([[0.0], np.cumsum(step)])
         self.length = float(self.s[-1])
         starts = np.concatenate([[0], np.flatnonzero(np.diff(piece_id)) + 1])  # piece_id rises
@@ -115,19 +119,26 @@ class ChainPath:
         self._rates = None
         self._rate_slope = None
         self._at_samples = {}
+        self._c = self.spline.c
+        self._c_by_axis = None
 
     def sample_of(self, s) -> np.ndarray:
         """Index of the sample whose interval [s_k, s_k+1) holds s (its limits apply there)."""
-        return np.clip(np.searchsorted(self.s, s, side="right") - 1, 0, len(self.s) - 1)
+        return np.maximum(np.searchsorted(self.s, s, side="right") - 1, 0)  # (at most the last)
 
-    def derivatives(self, s, orders, sample=None) -> list[np.ndarray]:
+    def derivatives(self, s, orders, sample=None, by_axis: bool = False) -> list[np.ndarray]:
         """path.spline(s, nu) for each nu in orders from one interval search (`sample`: sample_of(s),
-        if known): the spline's knots are the samples."""
+        if known): the spline's knots are the samples. by_axis: transposed, (n, len(s))."""
         s = np.asarray(s, dtype=float)
         if sample is None:
             sample = self.sample_of(s)
         i = np.minimum(sample, len(self.s) - 2)
-        return spline_terms(self.spline.c[:, i], s - self.s[i], orders)
+        z = s - np.take(self.s, i)
+        if not by_axis:
+            return spline_terms(np.take(self._c, i, axis=1), z[:, None], orders)
+        if self._c_by_axis is None:
+            self._c_by_axis = np.ascontiguousarray(self._c.transpose(0, 2, 1))
+        return spline_terms(np.take(self._c_by_axis, i, axis=2), z, orders)
 
     def at_samples(self, order: int) -> np.ndarray:
         """path.spline(self.s, order), kept: at a knot the offset is 0 and only one term is left
@@ -161,8 +172,7 @@ class ChainPath:
 
     def _rates_of(self, q, d1) -> tuple[np.ndarray, np.ndarray]:
         _, jac = tcp_jacobian(self.chain, q, self.tool)
-        return (np.linalg.norm(np.einsum("nij,nj->ni", jac[:, :3], d1), axis=1),
-                np.linalg.norm(np.einsum("nij,nj->ni", jac[:, 3:], d1), axis=1))
+        return (row_norms(np.einsum("nij,nj->ni", jac[:, :3], d1)), row_norms(np.einsum("nij,nj->ni", jac[:, 3:], d1)))
 
     def checks(self, grid) -> Checks:
         return Checks(self, grid)
@@ -197,30 +207,38 @@ def _sorted_unique(values: np.ndarray) -> np.ndarray:
 class Checks:
     """The path at the check points (CHECKS_PER_INTERVAL per grid interval and the spline's knots),
     computed once: limits slip between grid points, so every timing is checked there, evenly in s.
-    The grid points are check points (`grid_at`: where)."""
+    The grid points are check points (`grid_at`: where). Per-axis values are kept by axis (n, M),
+    where reductions over the axes are quick; `at`, `vel`, `acc`, `d1`, `d2`, `d3` are (M, ...) views."""
 
     def __init__(self, path: ChainPath, grid) -> None:
         s = _sorted_unique(np.concatenate([(grid[:-1, None] + _FRACTIONS * np.diff(grid)[:, None]).ravel(),
                                            path.s, grid[-1:]]))
         self.s = s[(s >= 0.0) & (s <= grid[-1])]
         self.sample = path.sample_of(self.s)
-        n, self.at = path.n, path.lim[self.sample]
-        at = self.at
-        self.vel, self.acc = at[:, :n], at[:, n:2 * n]
+        n = path.n
+        self.by_axis = np.take(path.lim_by_axis, self.sample, axis=1)  # the limits, (L, M)
+        at = self.by_axis
+        self._vel, self._acc = at[:n], at[n:2 * n]
         self._path = path
-        self.d1, self.d2 = path.derivatives(self.s, (1, 2), self.sample)
-        self.abs_d1 = np.abs(self.d1)
-        cartesian = np.isfinite(at[:, 2 * n])
+        self._d1, self._d2 = path.derivatives(self.s, (1, 2), self.sample, by_axis=True)
+        self._abs_d1 = np.abs(self._d1)
+        cartesian = np.isfinite(at[2 * n])
         # |dp/ds| and |d theta/ds| (smooth along the path): exact at the samples, interpolated between
         rate, turn = path.sample_rates()
         self.rate, self.turn = np.interp(self.s, path.s, rate), np.interp(self.s, path.s, turn)
         with np.errstate(divide="ignore", invalid="ignore"):
-            self.tcp_v = np.where(cartesian, self.rate / at[:, 2 * n], 0.0)  # rate per limit
-            self.tcp_w = np.where(cartesian, self.turn / at[:, 2 * n + 1], 0.0)
+            self.tcp_v = np.where(cartesian, self.rate / at[2 * n], 0.0)  # rate per limit
+            self.tcp_w = np.where(cartesian, self.turn / at[2 * n + 1], 0.0)
         self.tcp_vw = np.maximum(self.tcp_v, self.tcp_w)
-        self.interval = np.clip(np.searchsorted(grid, self.s, side="right") - 1, 0, len(grid) - 2)
+        self.interval = np.minimum(np.maximum(np.searchsorted(grid, self.s, side="right") - 1, 0), len(grid) - 2)
         self.grid_at = np.searchsorted(self.s, grid)
         self._d3 = None
+
+    at = property(lambda self: self.by_axis.T)
+    vel = property(lambda self: self._vel.T)
+    acc = property(lambda self: self._acc.T)
+    d1 = property(lambda self: self._d1.T)
+    d2 = property(lambda self: self._d2.T)
 
     @property
     def d3(self) -> np.ndarray:
@@ -231,16 +249,16 @@ class Checks:
 
     def rates_at(self, points) -> tuple[np.ndarray, np.ndarray]:
         """The TCP rates at grid points or samples (all of them are check points)."""
-        k = np.clip(np.searchsorted(self.s, points), 0, len(self.s) - 1)
+        k = np.minimum(np.searchsorted(self.s, points), len(self.s) - 1)
         return self.rate[k], self.turn[k]
 
     def ratios(self, timed) -> tuple[np.ndarray, np.ndarray]:
         """Use of the velocity-like (joints, TCP) and the acceleration limits at the check points."""
         sd, sdd = timed.rates_at(self.s)
-        qd = self.abs_d1 * sd[:, None]
-        qdd = np.abs(self.d2 * (sd**2)[:, None] + self.d1 * sdd[:, None])
-        rv = np.maximum((qd / self.vel).max(axis=1), self.tcp_vw * sd)
-        return rv, (qdd / self.acc).max(axis=1)
+        qd = self._abs_d1 * sd
+        qdd = np.abs(self._d2 * sd**2 + self._d1 * sdd)
+        rv = np.maximum((qd / self._vel).max(axis=0), self.tcp_vw * sd)
+        return rv, (qdd / self._acc).max(axis=0)
 
 
 def make_grid(path) -> np.ndarray:
@@ -255,7 +273,7 @@ def make_grid(path) -> np.ndarray:
     first = np.cumsum(m) - m
     i = np.arange(m.sum()) - np.repeat(first, m)
     even = i * np.repeat((hi - lo) / m, m) + np.repeat(lo, m)
-    bend = np.abs(path.at_samples(2)).max(axis=1)
+    bend = row_max(np.abs(path.at_samples(2)))
     probe = path.s
     turned = np.concatenate([[0.0], np.cumsum(0.5 * (bend[1:] + bend[:-1]) * np.diff(probe))])
     extra = np.interp(np.arange(GRID_TURN, turned[-1], GRID_TURN), turned, probe)
@@ -297,11 +315,11 @@ def grid_limits(robot, path: ChainPath, grid, checks: Checks):
     interval = np.minimum.reduceat(np.vstack([lim, np.full((1, lim.shape[1]), np.inf)]), ends, axis=0)[::2]
     at = np.minimum(np.vstack([interval[:1], interval]), np.vstack([interval, interval[-1:]]))
     vel, acc, tcp_v, ori_v, tcp_a = at[:, :n], at[:, n:2 * n], at[:, 2 * n], at[:, 2 * n + 1], at[:, 2 * n + 2]
-    dq = checks.abs_d1[at_grid]
+    dq = np.abs(checks.d1[at_grid])
     rate, ori_rate = checks.rate[at_grid], checks.turn[at_grid]
     rate_d = gradient(rate, grid) if len(grid) > 2 else np.zeros_like(rate)
     with np.errstate(divide="ignore", over="ignore"):
-        x_max = np.min(np.column_stack([(vel / dq) ** 2, (tcp_v / rate) ** 2, (ori_v / ori_rate) ** 2]), axis=1)
+        x_max = np.minimum(row_min((vel / dq) ** 2), np.minimum((tcp_v / rate) ** 2, (ori_v / ori_rate) ** 2))
     a_max = np.column_stack([acc, np.where(np.isfinite(tcp_a), tcp_a, BIG)])
     return {"x_max": np.minimum(x_max, BIG), "a_max": a_max, "p_rate": rate,
             "p_rate_d": np.where(rate > 1e-9, rate_d, 0.0)}  # d|p'|/ds for the tangential acceleration

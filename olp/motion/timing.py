@@ -29,6 +29,7 @@ from olp.motion.chainpath import RESCALE, TOLERANCE, ChainPath, Checks, grid_lim
 from olp.motion.errors import SpeedNotReachable
 from olp.motion.jerk import flatten_dips, jerk_limits, limit_jerk, longest_ramp
 from olp.motion.profiles import JerkLimitedPtp, JointProfilePtp
+from olp.motion.rows import row_min
 from olp.motion.topp import parametrise
 
 @dataclass
@@ -155,7 +156,7 @@ def _unreachable_speed(robot, pieces, path: ChainPath, checks: Checks, options) 
     if not inner:
         return []
     with np.errstate(divide="ignore", over="ignore"):
-        sd_max = np.min(path.lim[:, :n] / np.abs(path.at_samples(1)), axis=1)
+        sd_max = row_min(path.lim[:, :n] / np.abs(path.at_samples(1)))
     reachable = checks.rates_at(path.s)[0] * sd_max
     wanted = path.lim[:, 2 * n]
     short = reachable < wanted * (1 - 1e-3)
