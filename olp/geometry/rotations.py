@@ -217,8 +217,8 @@ def _as_quats(q) -> np.ndarray:
 def quat_normalize(q) -> np.ndarray:
     """Scale to unit length; raises ValueError for a zero (or non-finite) quaternion."""
     q = _as_quats(q)
-    n = np.linalg.norm(q, axis=-1, keepdims=True)
-    if not np.all(np.isfinite(n)) or np.any(n == 0):
+    n = np.sqrt(np.add.reduce(q * q, axis=-1, keepdims=True))  # np.linalg.norm's sum, without its wrapper
+    if not np.all((n > 0) & (n < np.inf)):
         raise ValueError("cannot normalise a zero or non-finite quaternion")
     return q / n
 
@@ -226,9 +226,9 @@ def quat_normalize(q) -> np.ndarray:
 def quat_canonical(q) -> np.ndarray:
     """Pick the sign of q (same rotation): w >= 0; if w == 0, first nonzero of x, y, z > 0."""
     q = _as_quats(q)
-    first = np.argmax(q != 0, axis=-1)[..., None]
-    lead = np.take_along_axis(q, first, axis=-1)
-    return np.where(lead < 0, -q, q) + 0.0
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    lead = np.where(w != 0, w, np.where(x != 0, x, np.where(y != 0, y, z)))  # the first nonzero
+    return np.where((lead < 0)[..., None], -q, q) + 0.0
 
 
 def quat_conjugate(q) -> np.ndarray:
@@ -240,8 +240,8 @@ def quat_conjugate(q) -> np.ndarray:
 def quat_multiply(q1, q2) -> np.ndarray:
     """Hamilton product q1 * q2 (apply q2 first, then q1), broadcasting over batch dims."""
     q1, q2 = _as_quats(q1), _as_quats(q2)
-    w1, x1, y1, z1 = np.moveaxis(q1, -1, 0)
-    w2, x2, y2, z2 = np.moveaxis(q2, -1, 0)
+    w1, x1, y1, z1 = q1[..., 0], q1[..., 1], q1[..., 2], q1[..., 3]
+    w2, x2, y2, z2 = q2[..., 0], q2[..., 1], q2[..., 2], q2[..., 3]
     return np.stack(
         [
             w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
@@ -258,11 +258,11 @@ def quat_to_matrix(q) -> np.ndarray:
     q = _as_quats(q)
     if q.shape == (4,):  # one quaternion: the same operations in floats
         return np.array(_quat_matrix_rows(*q.tolist()))
-    n2 = np.sum(q * q, axis=-1)
-    if not np.all(np.isfinite(n2)) or np.any(n2 == 0):
+    n2 = np.add.reduce(q * q, axis=-1)
+    if not np.all((n2 > 0) & (n2 < np.inf)):
         raise ValueError("cannot convert a zero or non-finite quaternion")
     s = 2.0 / n2  # dividing by |q|^2 makes the result a rotation for any nonzero q
-    w, x, y, z = np.moveaxis(q, -1, 0)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     return np.stack(
         [
             1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y),
@@ -295,21 +295,21 @@ def matrix_to_quat(R) -> np.ndarray:
     R = _as_matrices(R)
     if R.shape == (3, 3):  # one matrix: the chosen candidate alone, the same operations in floats
         return quat_canonical(quat_normalize(np.array(_quat_candidate(*R.ravel().tolist()))))
-    (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = np.moveaxis(R, (-2, -1), (0, 1))
-    tr = r11 + r22 + r33
-    candidates = np.stack(
-        [
-            np.stack([1 + tr, r32 - r23, r13 - r31, r21 - r12], -1),  # 4 w q
-            np.stack([r32 - r23, 1 + 2 * r11 - tr, r12 + r21, r13 + r31], -1),  # 4 x q
-            np.stack([r13 - r31, r12 + r21, 1 + 2 * r22 - tr, r23 + r32], -1),  # 4 y q
-            np.stack([r21 - r12, r13 + r31, r23 + r32, 1 + 2 * r33 - tr], -1),  # 4 z q
-        ],
-        axis=-2,
-    )
+    m = R.reshape(R.shape[:-2] + (9,))  # r11 r12 r13 r21 r22 r23 r31 r32 r33
+    diag = m[..., [0, 4, 8]]
+    tr = diag[..., 0] + diag[..., 1] + diag[..., 2]
+    # the ten numbers the candidates are made of: 1 + tr; r32 - r23, r13 - r31, r21 - r12;
+    # 1 + 2 r11 - tr, 1 + 2 r22 - tr, 1 + 2 r33 - tr; r12 + r21, r13 + r31, r23 + r32
+    values = np.concatenate([(1 + tr)[..., None], m[..., [7, 2, 3]] - m[..., [5, 6, 1]], 1 + 2 * diag - tr[..., None],
+                             m[..., [1, 2, 5]] + m[..., [3, 6, 7]]], axis=-1)
     # w^2, x^2, y^2, z^2 are (1 + tr, 1 + 2 r11 - tr, ...) / 4: compare tr, r11, r22, r33
-    best = np.argmax(np.stack([tr, r11, r22, r33], -1), axis=-1)
-    q = np.take_along_axis(candidates, best[..., None, None], axis=-2)[..., 0, :]
+    best = np.argmax(np.concatenate([tr[..., None], diag], axis=-1), axis=-1)
+    q = np.take_along_axis(values, _CANDIDATES[best], axis=-1)
     return quat_canonical(quat_normalize(q))
+
+
+# matrix_to_quat's candidates as indices into its ten numbers: 4 w q, 4 x q, 4 y q, 4 z q
+_CANDIDATES = np.array([[0, 1, 2, 3], [1, 4, 7, 8], [2, 7, 5, 9], [3, 8, 9, 6]])
 
 
 def _quat_candidate(r11, r12, r13, r21, r22, r23, r31, r32, r33) -> list[float]:
