@@ -42,8 +42,9 @@ _UR_NEAR_SINGULAR = 1e-6
 
 class Candidates:
     """Every solution (8 branches x per-axis turns) of N flange poses: `q` and `ok` (N, 8, dof, K);
-    `code` (N, 8) the branch codes (OPW arms); for UR arms `arm` (N, 8) the shoulder and elbow bits,
-    `wrist` (N, 8, K) the wrist bit of each A5 turn and `singular` (N,) the poses left to `Robot.ik`."""
+    `code` (N, 8) the branch codes (OPW arms); for UR arms `arm()` the shoulder and elbow bits of a
+    branch, `wrist` (N, 8, K) the wrist bit of each A5 turn and `singular` (N,) the poses left to
+    `Robot.ik`."""
 
     def __init__(self, solver: ArmSolver, matrices: np.ndarray, hint=None) -> None:
         robot = solver.robot
@@ -52,10 +53,10 @@ class Candidates:
         else:
             q, _ = ik_ur.solve_batch(robot.ur, matrices, hint)
         turned = q[..., None] + solver.turns  # (N, 8, 6, K)
-        lower = solver.lower[None, None, :, None]
-        upper = solver.upper[None, None, :, None]
-        self.ok = (turned >= lower - LIMIT_TOL) & (turned <= upper + LIMIT_TOL)  # NaN compares False
-        self.q = np.clip(turned, lower, upper)
+        lower, upper, low, high = solver._bounds
+        self.ok = turned >= low  # within the limits widened by LIMIT_TOL (NaN compares False)
+        self.ok &= turned <= high
+        self.q = np.clip(turned, lower, upper, out=turned)
         self._solver = solver
         self._deg = None
         if robot.opw is not None:
@@ -63,12 +64,17 @@ class Candidates:
             self.code = _ARM_BITS[None, :] + flip.astype(int)
             return
         self.code = None
-        self.matrices = matrices
+        self.matrices, self.base = matrices, q
         self.ok &= _first_of_equals(q)[:, :, None, None]
-        self.arm = _ur_arm_bits(robot, q)
+        self._arm = _ArmBits(robot, q)
+        self._rows = np.arange(len(q))  # these poses' rows in _arm (a part shares its whole's)
         self.wrist = solver.sign[4] * self.q[:, :, 4] + solver.offset[4] < 0.0  # (N, 8, K), as Robot.ik labels
         axis6 = matrices[:, :3, :3] @ robot.ur.axis6_in_flange
         self.singular = np.abs(axis6 @ robot.ur.a[0]) < _UR_NEAR_SINGULAR
+
+    def arm(self, rows, branches) -> np.ndarray:
+        """UR: the shoulder and elbow bits of branch `branches[i]` of pose `rows[i]` (made when first asked)."""
+        return self._arm.of(self._rows[rows], branches)
 
     @property
     def deg(self) -> np.ndarray:
@@ -86,21 +92,26 @@ class Candidates:
         part._deg = None if self._deg is None else self._deg[rows]
         part.code = None if self.code is None else self.code[rows]
         if self.code is None:
-            part.matrices, part.arm, part.wrist = self.matrices[rows], self.arm[rows], self.wrist[rows]
-            part.singular = self.singular[rows]
+            part.matrices, part.base, part.wrist = self.matrices[rows], self.base[rows], self.wrist[rows]
+            part.singular, part._arm, part._rows = self.singular[rows], self._arm, self._rows[rows]
         return part
+
+
+_WEIGHTS = np.array([1.0, 0.7071, 0.5773, 0.4472, 0.3779, 0.3015, 0.2773, 0.2425])
 
 
 def _first_of_equals(q: np.ndarray) -> np.ndarray:
     """(N, 8): False for a solution equal to an earlier one of its pose to 8 decimals (`Robot.ik`
-    keeps the first of them). Values that round alike differ by at most 1e-8: only such pairs are
-    rounded."""
+    keeps the first of them). Values that round alike differ by at most 1e-8, so a weighted sum
+    over the axes by at most 1e-8 times the weights' sum (a test of (N, 8, 8) numbers finds the few
+    pairs to look at: the weights are not those of a sum the branches share, as q2 + q3 + q4 of
+    the two elbow roots); only pairs within 2e-8 on every axis are rounded."""
     keep = np.ones(q.shape[:2], bool)
-    for i in range(q.shape[1] - 1):
-        close = np.all(np.abs(q[:, i + 1:] - q[:, i:i + 1]) <= 2e-8, axis=-1)  # (N, 7 - i); NaN: False
-        for n, j in zip(*np.nonzero(close)):
-            if keep[n, i] and _rounded(q[n, i]) == _rounded(q[n, i + 1 + j]):
-                keep[n, i + 1 + j] = False
+    total = q @ _WEIGHTS[:q.shape[-1]]  # NaN where unreachable: compares False
+    near = np.abs(total[:, :, None] - total[:, None, :]) <= 2e-8 * _WEIGHTS.sum() + 1e-12
+    for n, i, j in zip(*np.nonzero(np.triu(near, 1))):
+        if keep[n, i] and np.all(np.abs(q[n, j] - q[n, i]) <= 2e-8) and _rounded(q[n, i]) == _rounded(q[n, j]):
+            keep[n, j] = False
     return keep
 
 
@@ -108,14 +119,21 @@ def _rounded(q) -> tuple:
     return tuple(round(float(x), 8) for x in q)
 
 
-def _ur_arm_bits(robot, q: np.ndarray) -> np.ndarray:
-    """(N, 8) shoulder and elbow bits of a UR arm's base solutions (N, 8, 6), as `Robot.branch` gives
-    them (0 where unreachable)."""
-    arm = np.zeros(q.shape[:2], int)
-    reached = ~np.isnan(q[..., 0])
-    if reached.any():
-        arm[reached] = robot.branch_codes(q[reached]) & 6
-    return arm
+class _ArmBits:
+    """The shoulder and elbow bits of a UR arm's base solutions (N, 8, 6), as `Robot.branch` gives
+    them (an FK each: made only for the solutions a choice reaches, and kept)."""
+
+    def __init__(self, robot, q: np.ndarray) -> None:
+        self.robot, self.q = robot, q
+        self.bits = np.full(q.shape[:2], -1)
+
+    def of(self, rows, branches) -> np.ndarray:
+        bits = self.bits[rows, branches]
+        new = bits < 0
+        if new.any():
+            rows, branches = rows[new], branches[new]
+            bits[new] = self.bits[rows, branches] = self.robot.branch_codes(self.q[rows, branches]) & 6
+        return bits
 
 
 class ArmSolver:
@@ -134,6 +152,8 @@ class ArmSolver:
         low = int(np.ceil((self.lower.min() - np.pi) / (2 * np.pi) - 1e-9))
         high = int(np.floor((self.upper.max() + np.pi) / (2 * np.pi) + 1e-9))
         self.turns = 2.0 * np.pi * np.arange(min(low, 0), max(high, 0) + 1)
+        limits = self.lower[None, None, :, None], self.upper[None, None, :, None]
+        self._bounds = (*limits, limits[0] - LIMIT_TOL, limits[1] + LIMIT_TOL)  # shaped for (N, 8, dof, K)
 
     def candidates(self, matrices: np.ndarray, hint=None) -> Candidates:
         """Every solution of (N, 4, 4) flange poses; `hint` (N,): the value of axis `hint_axis` the
@@ -144,17 +164,37 @@ class ArmSolver:
         """(q (N, dof), found (N,), branch code (N,)): per point the allowed solution nearest the seed."""
         if cands.code is not None:
             return choice.nearest(cands.q, cands.ok, cands.code, lambda: cands.deg, seeds, constraints)
-        # UR: a wanted wrist bit keeps the A5 turns with that bit; the branch test is then the arm bits'
+        return self._select_ur(cands, seeds, constraints)
+
+    def _select_ur(self, cands: Candidates, seeds: np.ndarray, constraints: Constraints):
+        """`select` for a UR arm. A wanted wrist bit keeps the A5 turns with that bit; the nearest
+        branch is then taken, and where its shoulder and elbow bits are not the wanted ones the next
+        nearest (the nearest allowed one, ties to the first, as `choice.nearest` decides), so the
+        bits are made for few solutions."""
         want = np.asarray(constraints.branch)
         wants = want != ANY
         ok = cands.ok
         if wants.any():
             ok = ok.copy()
-            wrist_ok = cands.wrist[wants] == (want[wants] & 1).astype(bool)[:, None, None]
-            ok[wants, :, 4] &= wrist_ok
-        code = cands.arm + np.where(wants, want & 1, 0)[:, None]
-        q, found, code = choice.nearest(cands.q, ok, code, lambda: cands.deg, seeds, constraints)
-        code = (code & 6) + (self.sign[4] * q[:, 4] + self.offset[4] < 0.0)
+            ok[wants, :, 4] &= cands.wrist[wants] == (want[wants] & 1).astype(bool)[:, None, None]
+        axes = Constraints(np.full(len(want), ANY), constraints.sign, constraints.quadrant, constraints.turn)
+        index = np.broadcast_to(np.arange(ok.shape[1]), ok.shape[:2])  # the branch index as the "code"
+        q, found, best = choice.nearest(cands.q, ok, index, lambda: cands.deg, seeds, axes)
+        everywhere = np.arange(len(want))
+        arm = np.zeros(len(want), int)
+        arm[found] = cands.arm(everywhere[found], best[found])
+        wrong = found & wants & (arm != want & 6)
+        while wrong.any():
+            rows = np.flatnonzero(wrong)
+            if ok is cands.ok:
+                ok = ok.copy()
+            ok[rows, best[rows]] = False
+            q[rows], found[rows], best[rows] = choice.nearest(cands.q[rows], ok[rows], index[rows],
+                                                              lambda: cands.deg[rows], seeds[rows], axes.take(rows))
+            again = rows[found[rows]]
+            arm[again] = cands.arm(again, best[again])
+            wrong[rows] = found[rows] & (arm[rows] != want[rows] & 6)
+        code = arm + (self.sign[4] * q[:, 4] + self.offset[4] < 0.0)
         q[~found], code[~found] = 0.0, ANY  # as Robot.ik's one by one
         rows = np.flatnonzero(cands.singular)
         if len(rows):

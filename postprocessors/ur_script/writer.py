@@ -339,41 +339,47 @@ def _blend_room(program, cell, solution: Solution) -> dict[int, dict[int, float]
     """instruction index -> {slot: the largest blend radius the controller accepts there} (slot -1:
     the move's end; a spline's inner points by their slot): half the shorter of the TCP paths that
     meet at the point (chords; an arc by its two chords)."""
-    robot, base = solution.robot, solution.base
-    ends: list[tuple[int, int, np.ndarray, float]] = []  # (index, slot, TCP position in world, path to it)
-    previous = None
-    frames: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # frame -> its rotation and origin in world
-    for item in solution.items:
-        ins = program.instructions[item.index]
-        if item.cartesian:
-            placed = frames.get(item.frame)
-            if placed is None:
-                pose = cell.frame_pose(item.frame)
-                placed = frames[item.frame] = pose.rotation, pose.p
-            # (frame @ pose).position, without composing the orientations (the same R x + p)
-            position = placed[0] @ np.asarray(item.pose.position, dtype=float) + placed[1]
-        elif item.joints_sim is not None:
-            position = np.array((base @ robot.fk(item.joints_sim) @ cell.tool(ins.tool).tcp).position)
-        else:
-            continue
-        if previous is None:
-            length = math.inf
-        else:
-            step = position - previous
-            length = math.sqrt(step.dot(step))  # np.linalg.norm of a vector: the root of its dot product
-        previous = position
+    instructions = program.instructions
+    placed = [t for t in solution.items if t.cartesian or t.joints_sim is not None]  # the points with a TCP
+    positions = _tcp_positions(program, cell, solution, placed)
+    steps = np.diff(positions, axis=0)
+    # the root of each step's dot product, as np.linalg.norm of one vector takes it
+    lengths = [math.inf] + np.sqrt((steps[:, 0] * steps[:, 0] + steps[:, 1] * steps[:, 1])
+                                   + steps[:, 2] * steps[:, 2]).tolist()
+    ends: list[tuple[int, int, float]] = []  # (index, slot, path to it)
+    for item, length in zip(placed, lengths):
+        ins = instructions[item.index]
         if isinstance(ins, Circ) and item.slot == 0:
-            ends.append((item.index, -2, position, length))  # the via point: its chord joins the next
+            ends.append((item.index, -2, length))  # the via point: its chord joins the next
             continue
         if ends and ends[-1][1] == -2:
-            length += ends.pop()[3]
+            length += ends.pop()[2]
         slot = item.slot if isinstance(ins, Spline) and item.slot < len(ins.targets) - 1 else -1
-        ends.append((item.index, slot, position, length))
+        ends.append((item.index, slot, length))
     room: dict[int, dict[int, float]] = {}
-    for k, (index, slot, _, length) in enumerate(ends):
-        after = ends[k + 1][3] if k + 1 < len(ends) else math.inf
+    for k, (index, slot, length) in enumerate(ends):
+        after = ends[k + 1][2] if k + 1 < len(ends) else math.inf
         room.setdefault(index, {})[slot] = 0.5 * min(length, after)
     return room
+
+
+def _tcp_positions(program, cell, solution: Solution, items: list[TargetSolution]) -> np.ndarray:
+    """(N, 3) the TCP of each item in world: a Cartesian point's frame pose applied to its position
+    (R x + p, without composing the orientations; the points of one frame in one stacked product,
+    numpy's matmul of each row as for one), a joint target's by forward kinematics."""
+    out = np.zeros((len(items), 3))
+    frames: dict[str, list[int]] = {}
+    for k, item in enumerate(items):
+        if item.cartesian:
+            frames.setdefault(item.frame, []).append(k)
+        else:
+            tool = cell.tool(program.instructions[item.index].tool).tcp
+            out[k] = (solution.base @ solution.robot.fk(item.joints_sim) @ tool).position
+    for frame, rows in frames.items():
+        pose = cell.frame_pose(frame)
+        local = np.array([items[k].pose.position for k in rows], dtype=float)
+        out[rows] = np.matmul(pose.rotation[None], local[:, :, None])[:, :, 0] + pose.p
+    return out
 
 
 __all__ = ["UrWriter", "MOVES"]
