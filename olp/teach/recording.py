@@ -32,11 +32,17 @@ from olp.geometry import (
     matrix_to_rotvec,
 )
 from olp.program.targets import CartesianTarget
-from olp.teach.arcs import FitSettings, MoveSpec, fit_moves, spline_deviation
-from olp.teach.edges import segment_distances
+from olp.motion.circ import MIN_RADIUS
+from olp.teach.arcs import (
+    MAX_SWEEP, MIN_ARC_POINTS, MIN_ARC_SWEEP, MOTIONS, WEAK_ARC_SWEEP, WEAK_LINE_CHORDS, MoveSpec, spline_deviation,
+)
 from olp.teach.edit import ProgramEdit, clamp_index
+from olp.teach.tolerance import (
+    arc_deviations, circle_of, curve_from_polyline, line_deviations, spline_deviations, spline_path,
+)
 
 DEFAULT_RATE = 50.0  # Hz
+WEAK_RUN = 3  # short moves in a row that become one SPLINE
 
 
 @dataclass(frozen=True)
@@ -58,8 +64,9 @@ class Simplified:
 
     samples: list[Sample]
     moves: list[MoveSpec]
-    deviation: float  # m: largest distance of a recorded sample from the moves' path
+    deviation: float  # m: largest distance of a recorded sample from the move covering it
     tool: str
+    angular_deviation: float = 0.0  # rad: largest tool-axis angle of a sample from its move's
     frame: str = "world"
     names: list[str] = field(default_factory=list)
 
@@ -179,8 +186,8 @@ class PathRecorder:
         return program
 
     def simplify(self, tolerance: float = 0.5e-3, angular: float = math.radians(2.0),
-                 motion: str = "auto", closed: bool | None = None) -> Simplified:
-        return simplify(self.samples, tolerance, angular, motion=motion, closed=closed, tool=self.ctl.tool)
+                 motion: str = "auto") -> Simplified:
+        return simplify(self.samples, tolerance, angular, motion=motion, tool=self.ctl.tool)
 
 
 # -- as a plain edit (olp.session's Document.apply makes it one undo step) -----------------------
@@ -228,74 +235,235 @@ def _built_edit(program, build, text: str, index: int | None) -> ProgramEdit:
 def moving_samples(samples, tolerance: float, angular: float) -> list[Sample]:
     """The samples without the ones where the robot stood (closer than a tenth of the
     tolerances to the last one kept); the last sample is always kept."""
+    return [samples[k] for k in _moving_indices(samples, tolerance, angular)]
+
+
+def _moving_indices(samples, tolerance: float, angular: float) -> list[int]:
+    """Indices of `moving_samples`."""
     if not samples:
         return []
-    kept = [samples[0]]
-    for s in samples[1:]:
-        last = kept[-1]
+    kept = [0]
+    for k in range(1, len(samples)):
+        s, last = samples[k], samples[kept[-1]]
         moved = float(np.linalg.norm(s.position - last.position))
         turned = float(np.linalg.norm(matrix_to_rotvec(s.tcp[:3, :3] @ last.tcp[:3, :3].T)))
         if moved > tolerance / 10 or turned > angular / 10:
-            kept.append(s)
-    if kept[-1] is not samples[-1] and len(kept) > 1:
-        kept[-1] = samples[-1]
+            kept.append(k)
+    if kept[-1] != len(samples) - 1 and len(kept) > 1:
+        kept[-1] = len(samples) - 1
     return kept
 
 
 def simplify(samples, tolerance: float = 0.5e-3, angular: float = math.radians(2.0), *,
-             motion: str = "auto", closed: bool | None = None, tool: str = "tool0") -> Simplified:
-    """LIN / CIRC / SPLINE moves over a recorded path within `tolerance` (m) and `angular` (rad)."""
-    kept = moving_samples(samples, tolerance, angular)
+             motion: str = "auto", tool: str = "tool0") -> Simplified:
+    """LIN / CIRC / SPLINE moves over a recorded path within `tolerance` (m) and `angular` (rad):
+    every recorded sample lies within `tolerance` of the move that covers it (the samples from
+    the move's start to its end), and the move's tool axis comes within `angular` of the
+    sample's where the move passes within `tolerance` of it (`olp.teach.tolerance`).
+
+    `motion` 'auto': each move goes as far along the recording as a LIN from where the last one
+    ended holds, or a CIRC (through the recorded sample halfway, at least 10 and at most 120
+    degrees round) where that goes further; three or more short moves in a row (a free curve)
+    become SPLINEs through their ends where they hold. 'lin': LINs only. 'spline': the LINs'
+    ends joined into SPLINEs where they hold."""
+    if motion not in MOTIONS:
+        raise ValueError(f"motion must be one of {MOTIONS}, not {motion!r}")
+    if not (tolerance > 0 and angular > 0):
+        raise ValueError("tolerances must be positive")
+    index = _moving_indices(samples, tolerance, angular)
+    kept = [samples[k] for k in index]
     if len(kept) < 2:
         return Simplified(kept, [], 0.0, tool)
-    points = np.array([s.position for s in kept])
-    rotations = np.array([s.tcp[:3, :3] for s in kept])
-    if closed is None:
-        closed = bool(np.linalg.norm(points[-1] - points[0]) <= tolerance and len(points) > 6)
-    settings = FitSettings(tolerance=tolerance, angular=angular, motion=motion)
-    moves = _join_lines(points, rotations, fit_moves(points, rotations, closed, settings), tolerance, angular)
-    all_points = np.array([s.position for s in samples])
-    return Simplified(kept, moves, path_deviation(all_points, points, moves), tool)
+    fit = _Fit(samples, index, tolerance, angular)
+    moves = fit.moves(motion if motion == "auto" else "lin")
+    if motion == "spline":
+        moves = fit.splines(moves, 2)
+    elif motion == "auto":
+        moves = fit.splines(moves, WEAK_RUN, fit.weak)
+    distance, angle = fit.deviation(moves)
+    return Simplified(kept, moves, distance, tool, angular_deviation=angle)
 
 
-def _join_lines(points, rotations, moves, tolerance: float, angular: float) -> list[MoveSpec]:
-    """Consecutive LINs as one while a single chord still fits the samples they cover."""
-    out: list[MoveSpec] = []
-    start, run_from = 0, None  # where the next move starts; where the last LIN in `out` starts
-    for m in moves:
-        end = m.targets[-1]
-        if m.kind == "LIN" and run_from is not None and _chord_fits(points, rotations, run_from, end,
-                                                                    tolerance, angular):
-            out[-1] = MoveSpec("LIN", (end,))
+class _Fit:
+    """Moves over the kept samples (indices `index` into all `samples`), each checked against
+    every recorded sample it covers."""
+
+    def __init__(self, samples, index: list[int], tolerance: float, angular: float) -> None:
+        self.tcp = np.array([s.tcp for s in samples])
+        self.points, self.axes = self.tcp[:, :3, 3], self.tcp[:, :3, 2]
+        self.index = np.asarray(index)
+        self.tol, self.ang = tolerance, angular
+        self.length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.points[self.index], axis=0),
+                                                                       axis=1))])
+        self.last = len(index) - 1
+        self._circles: dict[tuple[int, int, int], object] = {}
+        self._spline_key, self._spline_path = None, None
+
+    def circle(self, start: int, via: int, end: int):
+        """The circle through kept samples start, via, end (None where there is none)."""
+        key = (start, via, end)
+        if key not in self._circles:
+            self._circles[key] = circle_of(*(self.points[self.index[k]] for k in key))
+        return self._circles[key]
+
+    def spline(self, start: int, move: MoveSpec):
+        """The planner's SPLINE path of `move` from kept sample `start` (the last one asked kept)."""
+        key = (start, *move.targets)
+        if self._spline_key != key:
+            self._spline_key = key
+            self._spline_path = spline_path(np.stack([self.pose(k) for k in key]))
+        return self._spline_path
+
+    def pose(self, k: int) -> np.ndarray:
+        return self.tcp[self.index[k]]
+
+    def errors(self, start: int, move: MoveSpec, give_up: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
+        """(distance, angle) of the samples the move from kept sample `start` covers (a SPLINE's
+        only roughly where one is sure to be further than `give_up`)."""
+        span = slice(self.index[start], self.index[move.targets[-1]] + 1)
+        points, axes = self.points[span], self.axes[span]
+        if move.kind == "LIN":
+            return line_deviations(self.pose(start), self.pose(move.targets[0]), points, axes, self.tol)
+        if move.kind == "CIRC":
+            via, end = move.targets
+            return arc_deviations(self.pose(start), self.pose(via), self.pose(end), points, axes, self.tol,
+                                  self.circle(start, via, end))
+        return spline_deviations(self.spline(start, move), points, axes, self.tol, give_up)
+
+    def holds(self, start: int, move: MoveSpec) -> bool:
+        distance, angle = self.errors(start, move, give_up=self.tol)
+        if not (np.max(distance) <= self.tol and np.max(angle) <= self.ang):
+            return False
+        if move.kind != "SPLINE":
+            return True
+        recorded = self.points[self.index[start]:self.index[move.targets[-1]] + 1]
+        return curve_from_polyline(self.spline(start, move), recorded, self.tol) <= self.tol
+
+    def deviation(self, moves) -> tuple[float, float]:
+        distance = angle = 0.0
+        start = 0
+        for m in moves:
+            d, a = self.errors(start, m)
+            distance, angle = max(distance, float(np.max(d))), max(angle, float(np.max(a)))
+            start = m.targets[-1]
+        return distance, angle
+
+    # -- LIN and CIRC, each as far as it holds ------------------------------------------------
+
+    def moves(self, motion: str) -> list[MoveSpec]:
+        out: list[MoveSpec] = []
+        start = 0
+        while start < self.last:
+            end = _furthest(start + 1, self.last, lambda e: self.holds(start, MoveSpec("LIN", (e,))))
+            move = MoveSpec("LIN", (end,))
+            if motion == "auto" and end < self.last:
+                arc = self._arc(start, end)
+                if arc is not None:
+                    move = arc
+            out.append(move)
+            start = move.targets[-1]
+        return out
+
+    def _arc(self, start: int, beyond: int) -> MoveSpec | None:
+        """The furthest CIRC from `start` that holds and ends after `beyond`, if it is an arc:
+        at least MIN_ARC_POINTS kept samples and MIN_ARC_SWEEP."""
+        first = max(beyond + 1, start + MIN_ARC_POINTS - 1)
+        if first > self.last:
+            return None
+        found: dict[int, MoveSpec] = {}
+
+        def holds(end: int) -> bool:
+            circ = self._circ(start, end)
+            if circ is not None:
+                found[end] = circ
+            return circ is not None
+
+        if not holds(first):
+            return None
+        end = _furthest(first, self.last, holds)
+        move = found[end]
+        return move if self.circle(start, *move.targets).sweep >= MIN_ARC_SWEEP else None
+
+    def _circ(self, start: int, end: int) -> MoveSpec | None:
+        """A CIRC start -> end that holds, through the kept sample halfway along (or one an
+        eighth of the way either side of it)."""
+        s = self.length[start:end + 1] - self.length[start]
+        tried = set()
+        for f in (0.5, 0.375, 0.625):
+            via = start + int(np.argmin(np.abs(s - f * s[-1])))
+            if via in tried or not start < via < end:
+                continue
+            tried.add(via)
+            circle = self.circle(start, via, end)
+            if circle is None or circle.radius < MIN_RADIUS or circle.sweep > MAX_SWEEP:
+                continue
+            move = MoveSpec("CIRC", (via, end))
+            if self.holds(start, move):
+                return move
+        return None
+
+    # -- SPLINEs ------------------------------------------------------------------------------
+
+    def _spline(self, start: int, moves) -> MoveSpec | None:
+        """One SPLINE through the ends of `moves` (from kept sample `start`) if it holds."""
+        nodes = (start, *[m.targets[-1] for m in moves])
+        if len(nodes) < 3:
+            return None
+        gaps = np.linalg.norm(np.diff(self.points[self.index[list(nodes)]], axis=0), axis=1)
+        if np.any(gaps < self.tol / 10):
+            return None
+        move = MoveSpec("SPLINE", nodes[1:])
+        return move if self.holds(start, move) else None
+
+    def splines(self, moves, fewest: int, eligible=None) -> list[MoveSpec]:
+        """Runs of `fewest` or more moves in a row (each `eligible(start, move)`, default all) as
+        SPLINEs through their ends, each as long as it holds."""
+        out: list[MoveSpec] = []
+        starts = [0] + [m.targets[-1] for m in moves[:-1]]
+        ok = [eligible is None or eligible(a, m) for a, m in zip(starts, moves)]
+        k = 0
+        while k < len(moves):
+            run = k
+            while run < len(moves) and ok[run]:
+                run += 1
+            first = k + fewest - 1  # the last move of the shortest SPLINE
+            if run - k >= fewest and self._spline(starts[k], moves[k:first + 1]) is not None:
+                last = _furthest(first, run - 1, lambda j: self._spline(starts[k], moves[k:j + 1]) is not None)
+                out.append(MoveSpec("SPLINE", tuple(m.targets[-1] for m in moves[k:last + 1])))
+                k = last + 1
+            else:
+                out.append(moves[k])
+                k += 1
+        return out
+
+    def weak(self, start: int, move: MoveSpec) -> bool:
+        if move.kind == "LIN":
+            return move.targets[0] - start <= WEAK_LINE_CHORDS
+        circle = self.circle(start, *move.targets)
+        return circle is None or circle.sweep < WEAK_ARC_SWEEP
+
+
+def _furthest(lo: int, hi: int, holds) -> int:
+    """The largest e in lo..hi for which holds(e): hi if it holds, else searching by doubling
+    steps, then halving (holds(lo) is taken as true: a LIN to the next kept sample always holds).
+    A hand's path need not make `holds` monotonic; this finds an e where it holds and the next
+    one tried does not."""
+    if lo < hi and holds(hi):  # the whole rest in one move: the common end of a recording
+        return hi
+    step, bad = 1, hi
+    while lo + step < bad:
+        if not holds(lo + step):
+            bad = lo + step
+            break
+        lo += step
+        step *= 2
+    while bad - lo > 1:
+        mid = (lo + bad) // 2
+        if holds(mid):
+            lo = mid
         else:
-            out.append(m)
-            run_from = start if m.kind == "LIN" else None
-        start = end
-    return out
-
-
-def _chord_fits(points, rotations, i: int, j: int, tolerance: float, angular: float) -> bool:
-    """Every sample i..j within `tolerance` of the chord i-j, and its tool axis within `angular`
-    of the LIN's slerped orientation at that point of the chord."""
-    from olp.geometry import matrix_to_quat, quat_slerp, quat_to_matrix
-
-    chord = points[j] - points[i]
-    length = float(np.linalg.norm(chord))
-    if length < 1e-9:
-        return False
-    if np.max(segment_distances_to(points[i:j + 1], points[i], points[j])) > tolerance:
-        return False
-    u = np.clip((points[i:j + 1] - points[i]) @ chord / length ** 2, 0.0, 1.0)
-    z = quat_to_matrix(quat_slerp(matrix_to_quat(rotations[i]), matrix_to_quat(rotations[j]), u))[:, :, 2]
-    turned = np.arccos(np.clip(np.einsum("ij,ij->i", z, rotations[i:j + 1, :, 2]), -1.0, 1.0))
-    return bool(np.max(turned) <= angular)
-
-
-def segment_distances_to(points, a, b) -> np.ndarray:
-    """Distances of points (N, 3) from the segment a-b."""
-    ab = np.asarray(b, float) - a
-    t = np.clip((points - a) @ ab / max(float(ab @ ab), 1e-24), 0.0, 1.0)
-    return np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
+            bad = mid
+    return lo
 
 
 def path_polyline(points: np.ndarray, moves, per_arc: int = 64) -> np.ndarray:
@@ -324,12 +492,24 @@ def path_polyline(points: np.ndarray, moves, per_arc: int = 64) -> np.ndarray:
 
 
 def path_deviation(samples: np.ndarray, points: np.ndarray, moves) -> float:
-    """Largest distance of the sample positions (N, 3) from the moves' path over `points`."""
-    line = path_polyline(points, moves)
-    if len(line) < 2:
-        return float(np.max(np.linalg.norm(samples - line[0], axis=1)))
-    a, b = line[:-1], line[1:]
-    return float(max(np.min(segment_distances(p, a, b)) for p in samples))
+    """Largest distance of the sample positions (N, 3) from the nearest of the moves over
+    `points` (LIN and CIRC exactly, SPLINEs on their planner curve, `olp.teach.tolerance`)."""
+    samples = np.asarray(samples, dtype=float)
+    poses = np.broadcast_to(np.eye(4), (len(points), 4, 4)).copy()
+    poses[:, :3, 3] = points
+    axes = np.broadcast_to((0.0, 0.0, 1.0), samples.shape)
+    nearest = np.linalg.norm(samples - points[0], axis=1)
+    at = 0
+    for m in moves:
+        if m.kind == "LIN":
+            d, _ = line_deviations(poses[at], poses[m.targets[0]], samples, axes, np.inf)
+        elif m.kind == "CIRC":
+            d, _ = arc_deviations(poses[at], poses[m.targets[0]], poses[m.targets[1]], samples, axes, np.inf)
+        else:
+            d, _ = spline_deviations(spline_path(poses[[at, *m.targets]]), samples, axes, 1e-4)
+        nearest = np.minimum(nearest, d)
+        at = m.targets[-1]
+    return float(np.max(nearest)) if len(samples) else 0.0
 
 
 __all__ = ["PathRecorder", "Sample", "Simplified", "marks_edit", "moving_samples", "path_edit",
