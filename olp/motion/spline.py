@@ -3,16 +3,17 @@
 The curve is the C2 cubic spline ('natural' or 'clamped') or the Bezier spline with the
 supporting-point factor tau (`olp.motion.curves`), reparametrised by arc length so u is the
 fraction of the path. Orientation passes through the targets' orientations on a C2 rotation
-spline ('slerp'), stays at the start orientation ('constant') or follows the wrist axes ('joint').
+spline ('slerp': scipy's RotationSpline, as `olp.motion.curves.RotationCurve` builds it faster),
+stays at the start orientation ('constant') or follows the wrist axes ('joint').
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation, RotationSpline
+from scipy.spatial.transform import Rotation
 
 from olp.motion.base import ZERO_LENGTH, CartesianPath, MoveGenerator, MovePath, MoveRequest
-from olp.motion.curves import BezierCurve, CubicCurve, arc_length_table
+from olp.motion.curves import BezierCurve, CubicCurve, RotationCurve, arc_length_table
 from olp.motion.errors import ZeroLengthMove
 
 
@@ -30,10 +31,10 @@ class SplinePath(CartesianPath):
         nodes = np.interp(self.curve.node_params, self._t, self._s) / self.length
         self.node_fractions = nodes
         self.r_start = poses[0, :3, :3]
-        rotations = Rotation.from_matrix(poses[:, :3, :3])
-        steps = (rotations[:-1].inv() * rotations[1:]).magnitude()
-        self.angle = 0.0 if mode == "constant" else float(np.sum(steps))
-        self._rotations = RotationSpline(nodes, rotations) if mode != "constant" else None
+        self.angle, self._rotations = 0.0, None
+        if mode != "constant":
+            self._rotations = RotationCurve(nodes, Rotation.from_matrix(poses[:, :3, :3]))
+            self.angle = float(np.sum(self._rotations.steps.magnitude()))
 
     def positions(self, u) -> np.ndarray:
         u = np.clip(np.atleast_1d(np.asarray(u, dtype=float)), 0.0, 1.0)
@@ -43,7 +44,7 @@ class SplinePath(CartesianPath):
         u = np.clip(np.atleast_1d(np.asarray(u, dtype=float)), 0.0, 1.0)
         if self._rotations is None:
             return np.broadcast_to(self.r_start, (len(u), 3, 3)).copy()
-        return self._rotations(u).as_matrix()
+        return self._rotations(u)
 
 
 class SplineGenerator(MoveGenerator):
