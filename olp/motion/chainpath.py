@@ -100,7 +100,7 @@ class ChainPath:
             step = row_norms(np.diff(q, axis=0))
         self.q, self.piece_id = q, piece_id
         self.owner = np.array([p.index for p in pieces])[piece_id]
-        rows = piece_limits(robot, pieces, override)
+        self.piece_rows = rows = piece_limits(robot, pieces, override)
         self.lim = np.take(rows, piece_id, axis=0)
         self.lim_by_axis = np.take(np.ascontiguousarray(rows.T), piece_id, axis=1)  # (L, N)
         self.s = np.concatenate([[0.0], np.cumsum(step)])
@@ -144,10 +144,17 @@ class ChainPath:
         """path.spline(self.s, order), kept: at a knot the offset is 0 and only one term is left
         (the last sample lies at the end of the last polynomial)."""
         if order not in self._at_samples:
-            c, k = self.spline.c, self.spline.c.shape[0]
-            inner = 0.0 + c[k - 1 - order] * float(math.perm(order, order)) if order < k else np.zeros(c.shape[1:])
-            last = self.derivatives(self.s[-1:], (order,), np.array([len(self.s) - 1]))[0]
-            self._at_samples[order] = np.vstack([inner, last])
+            if not self._at_samples:  # the last sample's, all orders at once
+                self._last = [v[0] for v in self.derivatives(self.s[-1:], range(4), np.array([len(self.s) - 1]))]
+            c, k = self._c, self._c.shape[0]
+            out = np.zeros((len(self.s), c.shape[2]))
+            if order < k:
+                out[:-1] = c[k - 1 - order]
+                if order > 1:
+                    out[:-1] *= float(math.factorial(order))
+                out[:-1] += 0.0  # (scipy's sum starts from 0: no negative zero)
+            out[-1] = self._last[order] if order < 4 else self.derivatives(self.s[-1:], (order,))[0][0]
+            self._at_samples[order] = out
         return self._at_samples[order]
 
     def sample_rates(self) -> tuple[np.ndarray, np.ndarray]:
@@ -305,15 +312,20 @@ def _ramps(path) -> tuple[float, float]:
 def grid_limits(robot, path: ChainPath, grid, checks: Checks):
     """Bounds at the grid points: the tightest sample limit in either neighbouring grid interval,
     so a limit that drops (a slower blend) is kept over the whole interval before it."""
-    n, s, lim = robot.dof, path.s, path.lim
+    n, s = robot.dof, path.s
     at_grid = checks.grid_at
     first = checks.sample[at_grid[:-1]]  # path.sample_of(grid[:-1])
     last = np.maximum(first, np.searchsorted(s, grid[1:], side="left") - 1)
-    # the least limit over samples first..last of each interval, in one reduction: pairs
-    # (first, last + 1) of indices, every second segment wanted (a row of inf closes the last)
-    ends = np.column_stack([first, last + 1]).ravel()
-    interval = np.minimum.reduceat(np.vstack([lim, np.full((1, lim.shape[1]), np.inf)]), ends, axis=0)[::2]
-    at = np.minimum(np.vstack([interval[:1], interval]), np.vstack([interval, interval[-1:]]))
+    # the least limit over samples first..last of each interval: a sample's limits are its
+    # piece's, so the least over the pieces they belong to (most intervals lie in one piece)
+    p0, p1 = np.take(path.piece_id, first), np.take(path.piece_id, last)
+    rows = path.piece_rows
+    interval = np.take(rows, p0, axis=0)
+    for j in np.flatnonzero(p1 > p0):
+        interval[j] = rows[p0[j]:p1[j] + 1].min(axis=0)
+    at = np.empty((len(grid), rows.shape[1]))
+    at[0], at[-1] = interval[0], interval[-1]
+    np.minimum(interval[:-1], interval[1:], out=at[1:-1])
     vel, acc, tcp_v, ori_v, tcp_a = at[:, :n], at[:, n:2 * n], at[:, 2 * n], at[:, 2 * n + 1], at[:, 2 * n + 2]
     dq = np.abs(checks.d1[at_grid])
     rate, ori_rate = checks.rate[at_grid], checks.turn[at_grid]
