@@ -72,6 +72,8 @@ class UrWriter:
         self.declared: set = set()
         self.variants: dict[str, list[_Variant]] = {}
         self.blend_room = _blend_room(program, cell, solution)
+        self._placed_at_origin = self.base == self.base.identity()
+        self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
         simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == self.robot.dof]
         rows = np.array([t.joints_sim for t in simulated]).reshape(len(simulated), self.robot.dof)
         # (instruction, slot) -> the simulated joints as written, all formatted at once
@@ -117,10 +119,15 @@ class UrWriter:
         return self.lines
 
     def add(self, template: str, note: str = "", **fields) -> None:
-        lines = self.templates.lines(template, **fields)
-        if note and lines:
-            lines[-1] += f"  # olp: {note}"
-        self.lines.extend(lines)
+        text = self.templates.fill(template, fields)
+        if not text:
+            return
+        if note:
+            text += f"  # olp: {note}"
+        if "\n" in text:
+            self.lines.extend(text.split("\n"))
+        else:
+            self.lines.append(text)
 
     # -- instructions -----------------------------------------------------------------------
 
@@ -280,9 +287,11 @@ class UrWriter:
         return tuple(f"{kind}_{base}" for kind in kinds)
 
     def _in_feature(self, pose: str, frame: str) -> str:
-        if frame == WORLD and self.base == self.base.identity():
-            return pose
-        return f"pose_trans({self._feature(frame)}, {pose})"
+        wrap = self._features.get(frame)
+        if wrap is None:
+            wrap = self._features[frame] = ("", "") if frame == WORLD and self._placed_at_origin else \
+                (f"pose_trans({self._feature(frame)}, ", ")")
+        return wrap[0] + pose + wrap[1]
 
     def _feature(self, frame: str) -> str:
         name = self.world if frame == WORLD else self.names.name(frame, "frame")
