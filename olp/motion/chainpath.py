@@ -34,26 +34,24 @@ _FRACTIONS = np.linspace(0.0, 1.0, CHECKS_PER_INTERVAL, endpoint=False)  # check
 _RAMP = np.arange(8.0)  # grid points on each ramp (np.linspace(0, ramp, 8))
 
 
-def per_sample_limits(robot, pieces, override):
-    """Per sample: joint velocities (n), accelerations (n), TCP speed, rotation speed, path
-    acceleration, joint jerks (n; scaled like the accelerations, as the jerk-limited PTP does)."""
-    return piece_limits(robot, pieces, override)[np.repeat(np.arange(len(pieces)), [len(p.q) for p in pieces])]
-
-
 def piece_limits(robot, pieces, override) -> np.ndarray:
-    """The rows of `per_sample_limits`, one per piece."""
-    jerk_limits = robot.jerk_limits if len(robot.jerk_limits) == robot.dof else np.full(robot.dof, math.inf)
-    rows = []
-    for p in pieces:
-        lim = p.limits
-        vel = robot.velocity_limits * lim.joint_velocity * override
-        acc = robot.acceleration_limits * lim.joint_acceleration * override**2
-        jerk = jerk_limits * lim.joint_acceleration * override**3
-        tcp = lim.tcp_speed * override if p.cartesian else math.inf
-        ori = lim.orientation_speed * override if p.cartesian else math.inf
-        tcp_acc = lim.tcp_acceleration * override**2 if p.cartesian else math.inf
-        rows.append(np.concatenate([vel, acc, [tcp, ori, tcp_acc], jerk]))
-    return np.array(rows)
+    """Per piece, the limits of its samples: joint velocities (n), accelerations (n), TCP speed,
+    rotation speed, path acceleration, joint jerks (n; scaled like the accelerations, as the
+    jerk-limited PTP does)."""
+    n = robot.dof
+    jerk_limits = robot.jerk_limits if len(robot.jerk_limits) == n else np.full(n, math.inf)
+    jv, ja, speed, turn, acc = np.array([(p.limits.joint_velocity, p.limits.joint_acceleration, p.limits.tcp_speed,
+                                          p.limits.orientation_speed, p.limits.tcp_acceleration) for p in pieces],
+                                        dtype=float).T
+    cartesian = np.array([p.cartesian for p in pieces])
+    rows = np.empty((len(pieces), 3 * n + 3))
+    rows[:, :n] = robot.velocity_limits * jv[:, None] * override
+    rows[:, n:2 * n] = robot.acceleration_limits * ja[:, None] * override**2
+    rows[:, 2 * n + 3:] = jerk_limits * ja[:, None] * override**3
+    rows[:, 2 * n] = np.where(cartesian, speed * override, math.inf)
+    rows[:, 2 * n + 1] = np.where(cartesian, turn * override, math.inf)
+    rows[:, 2 * n + 2] = np.where(cartesian, acc * override**2, math.inf)
+    return rows
 
 
 def spline_terms(c: np.ndarray, z: np.ndarray, orders) -> list[np.ndarray]:
@@ -80,8 +78,8 @@ class ChainPath:
     """The chain's samples joined into one joint path over its joint-space arc length s."""
 
     def __init__(self, robot, pieces: list[Piece], override: float) -> None:
-        q = np.vstack([p.q for p in pieces])
-        sizes = [len(p.q) for p in pieces]
+        q = np.concatenate([p.q for p in pieces])
+        sizes = [len(p.q) for p in pieces]  # (none is empty)
         piece_id = np.repeat(np.arange(len(pieces)), sizes)
         step = row_norms(np.diff(q, axis=0))
         keep = step > 1e-9
@@ -92,20 +90,21 @@ class ChainPath:
             for j, t in zip((first[k], first[k] + len(p.q) - 1), p.tangents):
                 if t is not None:
                     slopes[int(j)] = t
+        starts = first
         if not keep.all():
             keep = np.concatenate([[True], keep])
             at = np.cumsum(keep) - 1  # index of each kept sample among the kept ones
             slopes = {int(at[j]): t for j, t in slopes.items() if keep[j]}
             q, piece_id = q[keep], piece_id[keep]
             step = row_norms(np.diff(q, axis=0))
+            starts = np.concatenate([[0], np.flatnonzero(np.diff(piece_id)) + 1])  # piece_id rises
         self.q, self.piece_id = q, piece_id
         self.owner = np.array([p.index for p in pieces])[piece_id]
         self.piece_rows = rows = piece_limits(robot, pieces, override)
-        self.lim = np.take(rows, piece_id, axis=0)
         self.lim_by_axis = np.take(np.ascontiguousarray(rows.T), piece_id, axis=1)  # (L, N)
+        self.lim = self.lim_by_axis.T  # each sample's limits, (N, L)
         self.s = np.concatenate([[0.0], np.cumsum(step)])
         self.length = float(self.s[-1])
-        starts = np.concatenate([[0], np.flatnonzero(np.diff(piece_id)) + 1])  # piece_id rises
         self.pieces = piece_id[starts]  # (np.unique of it)
         self.ends = np.append(starts[1:], len(self.s)) - 1  # each piece's last sample
         # C2 within pieces, C1 where they meet: one global C2 spline would ring, a blend's
@@ -144,8 +143,8 @@ class ChainPath:
         """path.spline(self.s, order), kept: at a knot the offset is 0 and only one term is left
         (the last sample lies at the end of the last polynomial)."""
         if order not in self._at_samples:
-            if not self._at_samples:  # the last sample's, all orders at once
-                self._last = [v[0] for v in self.derivatives(self.s[-1:], range(4), np.array([len(self.s) - 1]))]
+            if not self._at_samples:
+                self._last = self._last_sample()
             c, k = self._c, self._c.shape[0]
             out = np.zeros((len(self.s), c.shape[2]))
             if order < k:
@@ -156,6 +155,27 @@ class ChainPath:
             out[-1] = self._last[order] if order < 4 else self.derivatives(self.s[-1:], (order,))[0][0]
             self._at_samples[order] = out
         return self._at_samples[order]
+
+    def _last_sample(self) -> list[np.ndarray]:
+        """The derivatives of orders 0-3 at the last sample, at the end of the last polynomial: the
+        arithmetic of `spline_terms` in floats (a handful of numbers)."""
+        c = self._c[:, -1, :].T.tolist()  # per axis, highest power first
+        k, z = len(c[0]), float(self.s[-1] - self.s[-2])
+        powers = [1.0, z]
+        for _ in range(2, k):
+            powers.append(powers[-1] * z)
+        out = []
+        for nu in range(4):
+            row = []
+            for coef in c:
+                res = 0.0
+                for p in range(nu, k):
+                    term = coef[k - 1 - p] if p == nu else coef[k - 1 - p] * powers[p - nu]
+                    factor = math.perm(p, nu)
+                    res = res + (term * float(factor) if factor != 1 else term)
+                row.append(res)
+            out.append(np.array(row))
+        return out
 
     def sample_rates(self) -> tuple[np.ndarray, np.ndarray]:
         """tcp_rates at the samples (computed once; smooth, so other points interpolate them)."""

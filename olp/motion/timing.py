@@ -157,7 +157,7 @@ def _unreachable_speed(robot, pieces, path: ChainPath, checks: Checks, options) 
         return []
     with np.errstate(divide="ignore", over="ignore"):
         sd_max = row_min(path.lim[:, :n] / np.abs(path.at_samples(1)))
-    reachable = checks.rates_at(path.s)[0] * sd_max
+    reachable = path.sample_rates()[0] * sd_max  # (the checks' rates at the samples: np.interp gives these)
     wanted = path.lim[:, 2 * n]
     short = reachable < wanted * (1 - 1e-3)
     out = []
