@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from operator import itemgetter
 
 import numpy as np
 
@@ -80,10 +79,10 @@ def fixed_rows_read(values, decimals, min_decimals) -> tuple[list[tuple[str, ...
 
     Each value's decimal digits are found as an integer k = round(value * 10^d), exact unless the
     product lies within 1e-6 of a half (those few go through fixed() one by one): the text is then
-    the value written with d minus k's trailing zeros decimals (the same digits: rounding to fewer
-    places cannot move a value already that close to a multiple of them), all values of one
-    precision in one %-format call, and the number read back is k / 10^d (a correctly rounded
-    division, as float() of the text is)."""
+    k's digits less its trailing zeros (down to the minimum decimals) with the point placed (the
+    digits fixed() writes: rounding to fewer places cannot move a value already that close to a
+    multiple of them), all values laid out as characters at once (`_digit_texts`), and the number
+    read back is k / 10^d (a correctly rounded division, as float() of the text is)."""
     values = np.asarray(values, dtype=float)
     if values.size and not np.all(np.isfinite(values)):
         raise NonFiniteNumber(f"{values[~np.isfinite(values)][0]!r} cannot be written to a controller file")
@@ -95,34 +94,48 @@ def fixed_rows_read(values, decimals, min_decimals) -> tuple[list[tuple[str, ...
     scale = 10.0 ** places
     scaled = values * scale
     k = np.rint(scaled)
-    exact = (np.abs(scaled - k) < 0.5 - 1e-6) & (np.abs(scaled) < 1e9)
+    # (k < 1e9 with at most 9 decimals: the digits' layout stays within int64)
+    exact = (np.abs(scaled - k) < 0.5 - 1e-6) & (np.abs(scaled) < 1e9) & (places <= 9)
     digits = np.abs(np.where(exact, k, 0.0)).astype(np.int64)
     shown = places.copy()  # decimals written: d less the trailing zeros, down to the minimum
     for _ in range(int(np.max(places - least, initial=0))):
         drop = (digits % 10 == 0) & (shown > least)
         shown -= drop
         digits = np.where(drop, digits // 10, digits)
-    zero = exact & (k == 0)
+    zero = digits == 0
     shown[zero] = least[zero]  # 0 with the least decimals, and never '-0'
-    written = np.where(zero, 0.0, values).ravel()
+    shown[~exact] = 0  # (written by fixed())
     numbers = (k / scale + 0.0).ravel()  # + 0.0: -0.0 reads back as 0.0, as the text '0' does
-    group = np.where(exact, shown, -1).ravel()  # -1: near a half, through fixed()
-    order = np.argsort(group, kind="stable")
-    ends = np.append(np.flatnonzero(np.diff(group[order])) + 1, len(order)).tolist()
-    pieces: list[str] = []
-    start = 0
-    for end in ends:
-        where = order[start:end]
-        d = int(group[where[0]])
-        if d >= 0:
-            pieces += ((f"%.{d}f\n" * len(where)) % tuple(written[where].tolist())).split("\n")[:-1]
-        else:
-            for r in where.tolist():
-                row, column = divmod(r, width)
-                pieces.append(fixed(float(values[row, column]), int(places[row, column]), int(min_decimals[column])))
-                numbers[r] = float(pieces[-1])
-        start = end
-    back = np.empty_like(order)
-    back[order] = np.arange(len(order))
-    flat = itemgetter(*back.tolist())(pieces) if len(pieces) > 1 else tuple(pieces)
-    return list(zip(*[iter(flat)] * width)), numbers.reshape(n, width)
+    texts = _digit_texts(digits.ravel(), shown.ravel(), (exact & (k < 0)).ravel())
+    for r in np.flatnonzero(~exact.ravel()).tolist():  # near a half, or large: through fixed()
+        row, column = divmod(r, width)
+        texts[r] = fixed(float(values[row, column]), int(places[row, column]), int(min_decimals[column]))
+        numbers[r] = float(texts[r])
+    return list(zip(*[iter(texts)] * width)), numbers.reshape(n, width)
+
+
+_POWERS = 10 ** np.arange(19, dtype=np.int64)
+
+
+def _digit_texts(digits: np.ndarray, shown: np.ndarray, negative: np.ndarray) -> list[str]:
+    """The texts of M numbers given as their digits (int64 >= 0), the decimals `shown` (the point
+    that many places from the right, '0.' in front where the digits are fewer) and a sign: laid
+    out in one character grid with the points in one column, a column of all numbers at a time,
+    and split at the spaces around them."""
+    m = len(digits)
+    places = int(shown.max(initial=0))
+    whole, fraction = np.divmod(digits * _POWERS[places - shown], _POWERS[places])  # all with `places` decimals
+    count = np.maximum(np.searchsorted(_POWERS, whole, side="right"), 1)  # digits before the point ('0': 1)
+    left = int(count.max(initial=1))
+    grid = np.empty((m, left + places + 3), dtype=np.uint8)  # sign and digits, point, decimals, a space
+    grid[:, -1] = ord(" ")
+    for i in range(places, 0, -1):  # the i-th decimal, the last first
+        fraction, digit = np.divmod(fraction, 10)
+        grid[:, left + 1 + i] = np.where(i <= shown, digit + ord("0"), ord(" "))
+    grid[:, left + 1] = np.where(shown > 0, ord("."), ord(" "))
+    minus = np.where(negative, ord("-"), ord(" "))
+    for j in range(left):  # the j-th digit left of the point, or the sign just before the first
+        whole, digit = np.divmod(whole, 10)
+        grid[:, left - j] = np.where(j < count, digit + ord("0"), np.where(j == count, minus, ord(" ")))
+    grid[:, 0] = np.where(count == left, minus, ord(" "))
+    return grid.tobytes().decode("ascii").split()

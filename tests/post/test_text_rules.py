@@ -43,7 +43,8 @@ def test_fixed_reads_back_to_the_rounded_value(value, decimals):
 @given(st.lists(st.lists(st.floats(-1e5, 1e5, allow_nan=False) | st.sampled_from([0.0, -0.0, 0.5, -0.00049, 1e-9]),
                          min_size=6, max_size=6), max_size=20),
        st.sampled_from([((3, 3, 3, 4, 4, 4), (1,) * 6), ((6,) * 6, (0,) * 6), ((4, 4, 2, 2, 0, 0), (2, 2, 2, 2, 0, 0)),
-                        ((3,) * 6, (3,) * 6), ((5, 5, 5, 1, 1, 1), (1, 1, 1, 1, 1, 1))]))
+                        ((3,) * 6, (3,) * 6), ((5, 5, 5, 1, 1, 1), (1, 1, 1, 1, 1, 1)),
+                        ((9, 12, 0, 7, 2, 10), (0, 3, 0, 7, 1, 2))]))
 def test_fixed_rows_is_fixed_of_every_value(rows, decimals):
     """The bulk form the posts write points with gives fixed()'s text for every number."""
     places, least = decimals
