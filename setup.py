@@ -1,5 +1,6 @@
-"""The compiled kernels (issue 15): IK (olp/robot/_ikkernel.c) and toppra's rest-to-rest solve
-(olp/motion/_toppkernel.c); everything else is in pyproject.toml.
+"""The compiled kernels (issue 15): IK (olp/robot/_ikkernel.c), toppra's rest-to-rest solve
+(olp/motion/_toppkernel.c) and the collision sweep's state step (olp/sim/_sweepkernel.c); everything
+else is in pyproject.toml.
 
 setuptools reads [tool.setuptools] ext-modules only from 74.1 on; the pinned 69.5 needs this file.
 Optional: where no C compiler is found the build goes on without them and olp runs its Python code.
@@ -15,4 +16,5 @@ setup(ext_modules=[
     Extension("olp.robot._ikkernel", sources=["olp/robot/_ikkernel.c"], optional=True, extra_compile_args=FLAGS),
     Extension("olp.motion._toppkernel", sources=["olp/motion/_toppkernel.c"], optional=True,
               extra_compile_args=FLAGS),
+    Extension("olp.sim._sweepkernel", sources=["olp/sim/_sweepkernel.c"], optional=True, extra_compile_args=FLAGS),
 ])

@@ -83,6 +83,41 @@ class PhaseBoxes:
                 else:
                     moving_b.append(row_b)
             self.plans.append([(row_a, *b) for row_a, b in plan.items()])
+        self._kernel_arrays = None
+
+    def kernel_arrays(self) -> tuple:
+        """The boxes and plans as the compiled state step takes them (`olp.sim.native`; its
+        `Phase`): the boxes (rows, 6) with the fixed ones filled in, each row's kind (0 fixed,
+        1 robot link, 2 carried), the links' getAABB arguments, the carried balls' centres and
+        radii, and per pair the entries of `plans` (row of a; its rows of b, the fixed first)."""
+        if self._kernel_arrays is None:
+            rows = len(self.lo)
+            boxes = np.zeros((rows, 6))
+            kinds = np.zeros(rows, dtype=np.int64)
+            link_args: list = [None] * rows
+            centres, radii = np.zeros((rows, 3)), np.zeros(rows)
+            for row, values in self.fixed.items():
+                boxes[row] = values
+            for row, kind in self.kinds.items():
+                if kind[0] == "link":
+                    kinds[row], link_args[row] = 1, (kind[1], kind[2])
+                else:
+                    kinds[row], centres[row], radii[row] = 2, kind[1], kind[2]
+            pstart, erow, estart, brows = [0], [], [0], []
+            for pair_rows in self.pair_rows:
+                plan: dict = {}
+                for row_a, row_b in pair_rows:
+                    moving_b, fixed_b = plan.setdefault(row_a, ([], []))
+                    (fixed_b if row_b in self.fixed else moving_b).append(row_b)
+                for row_a, (moving_b, fixed_b) in plan.items():
+                    erow.append(row_a)
+                    brows += fixed_b + moving_b
+                    estart.append(len(brows))
+                pstart.append(len(erow))
+            as_int = lambda values: np.array(values, dtype=np.int64)  # noqa: E731
+            self._kernel_arrays = (boxes, kinds, centres, radii, as_int(pstart), as_int(erow), as_int(estart),
+                                   as_int(brows), link_args)
+        return self._kernel_arrays
 
     def gaps_of(self, ks: np.ndarray) -> np.ndarray:
         """The box gaps (m) of pairs `ks` where the world is now (`gaps()[ks]`, the same numbers)."""

@@ -32,6 +32,7 @@ import numpy as np
 
 from olp.robot.batch import moving_frames, segment_frames
 from olp.sim.bounds import arm_bounds, local_sphere, rigid_steps, turn_angles
+from olp.sim import native
 from olp.sim.boxes import FEW, PhaseBoxes
 from olp.sim.deepest import deepest
 from olp.sim.path import JointPath
@@ -147,6 +148,7 @@ class _Sweeper:
         self._carried: dict = {}  # pair -> its state at the end of the last phase
         self.episodes: list[Episode] = []
         self.states = self.queries = 0
+        self._tally = np.zeros(1, dtype=np.int64)  # distance queries of the compiled steps (`_kernel_step`)
 
     @property
     def frames(self):
@@ -168,7 +170,7 @@ class _Sweeper:
             if state[3] is not None:
                 state[3].end = end
                 self.episodes.append(state[3])
-        return SweepResult(_merged(self.episodes), self.states, self.queries)
+        return SweepResult(_merged(self.episodes), self.states, self.queries + int(self._tally[0]))
 
     # -- one phase ---------------------------------------------------------------------------
 
@@ -197,6 +199,7 @@ class _Sweeper:
         kept = self.derived["setups"].get(key)
         if kept is None or kept[0] is not pairs:
             kept = self.derived["setups"][key] = (pairs, self._setup(pairs, rest))
+        self._setup_key, self._setup_kept = key, kept
         (self.margin, self.contact, self.cumulative, self._cumulative, self._arrays, self.max_reach, self.beyond,
          self.min_reach, keys, self.row, self.matrix, self.spacing, self.flat, self.margin_array) = kept[1]
         n = len(pairs)
@@ -231,6 +234,7 @@ class _Sweeper:
         self._update_many(np.array(fresh, dtype=int), phase.t0, True)
         now = phase.t0
         least = np.minimum.reduce  # (the ufunc itself: no wrapper per state)
+        step = self._kernel_step() if n else None
         while n:
             nxt = float(least(self.due))
             if nxt >= phase.t1:
@@ -239,8 +243,13 @@ class _Sweeper:
             self._set(nxt)
             # measure now whatever is due, and what would fall due within its last half period,
             # so that one state serves several pairs
-            soon = ((1.0 - EARLY) * self.due + EARLY * self.last <= nxt) & np.isnan(self.left)
-            self._update_many(soon.nonzero()[0], nxt, False)
+            slow = None if step is None else step(nxt, self._index, *self.world._flange)
+            if slow is None:
+                soon = ((1.0 - EARLY) * self.due + EARLY * self.last <= nxt) & np.isnan(self.left)
+                self._update_many(soon.nonzero()[0], nxt, False)
+            else:  # the compiled step did the few pairs due (`_update_few`) but these
+                for k, distance, point in slow:
+                    self._settle(k, nxt, False, distance, point)
             now = nxt
             if self.progress is not None:
                 self.progress(now)
@@ -262,6 +271,29 @@ class _Sweeper:
         due, last, status, reach, left = (a.tolist() for a in (self.due, self.last, self.status, self.reach, self.left))
         self._carried = {key: (due[k], last[k], status[k], self.open[k], reach[k], left[k])
                          for k, key in enumerate(keys)}
+
+    def _kernel_step(self):
+        """The compiled `_update_few` of the states of this phase (`olp.sim.native`): its `step(now,
+        j, position, quaternion)` does the pairs due at the state (at most FEW; None: more, or the
+        Python code's case) whose boxes say enough and gives the others with their gaps. None
+        without the kernel."""
+        kernel = native.kernel
+        if kernel is None:
+            return None
+        *boxes, link_args = self.boxes.kernel_arrays()
+        # the pairs' own arrays, kept with the phase's setup
+        kept = self.derived["kernel"].get(self._setup_key)
+        if kept is None or kept[0] is not self._setup_kept:
+            ids = np.array([(p.a.uid, p.b.uid, p.a.index, p.b.index) for p in self.pairs],
+                           dtype=np.int64).reshape(-1, 4)
+            kept = self.derived["kernel"][self._setup_key] = (self._setup_kept, ids, *(
+                np.array(values, dtype=float) for values in (self.contact, self.max_reach, self.beyond, self.min_reach)))
+        world = self.world
+        arrays = (*boxes, self.due, self.last, self.left, self.reach, self.status, self.margin_array, self.matrix,
+                  self.row, self.t_array, *kept[1:], self._tally)
+        return kernel.Phase(arrays, link_args, world.p.getAABB, world.p.getClosestPoints,
+                            {"physicsClientId": world.client}, self.i0, self.i1, EARLY, self.o.min_motion, FEW,
+                            MARGIN).step
 
     def _setup(self, pairs: list[Pair], rest: list[bool]) -> tuple:
         """What the phase's pairs need from the path and the options (`_phase` unpacks it)."""
@@ -362,6 +394,10 @@ class _Sweeper:
 
     def _update(self, k: int, time: float, first: bool, gap: float | None = None) -> None:
         distance, point = self._measure(k, gap)
+        self._settle(k, time, first, distance, point)
+
+    def _settle(self, k: int, time: float, first: bool, distance: float, point) -> None:
+        """Pair k measured at `time`: its status, episodes and next due time."""
         contact, margin = self.contact[k], self.margin[k]
         status = CONTACT if distance < contact else NEAR if distance < margin else CLEAR
         old = self.status[k]
@@ -654,7 +690,7 @@ def _derived(world: World, path: JointPath) -> dict:
     key = path.digest()
     kept = world.memo.get(PATH_MEMO)
     if kept is None or kept[0] != key:
-        kept = world.memo[PATH_MEMO] = (key, {"whole": {}, "turns": {}, "phases": {}, "setups": {}})
+        kept = world.memo[PATH_MEMO] = (key, {"whole": {}, "turns": {}, "phases": {}, "setups": {}, "kernel": {}})
     return kept[1]
 
 
