@@ -5,6 +5,8 @@ Screenshots: tests/_artifacts/gui/leadthrough_*.png."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from PySide6 import QtCore, QtGui
@@ -159,7 +161,10 @@ def test_drag_the_tcp_record_a_square_and_make_a_program(guide_window, qtbot, sh
     samples = len(guide.recorder.samples)
     assert samples > 50
     kinds = guide.path.kinds()
-    assert len(kinds) >= 3 and guide.path.deviation <= guide.tolerance.value() / 1000.0 * 1.0001, kinds
+    assert len(kinds) >= 3, kinds
+    # every recorded sample within the tolerances of its move, however the drag went
+    assert guide.path.deviation <= guide.tolerance.value() / 1000.0
+    assert guide.path.angular_deviation <= math.radians(guide.angular.value())
     assert "max deviation" in guide.summary.text() and guide.readout.count() == len(kinds) + 1
     settle(qtbot, 150)
     assert guide.drag.fitted_item.visible()

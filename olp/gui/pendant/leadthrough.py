@@ -359,8 +359,9 @@ class LeadThroughPanel(QtWidgets.QWidget):
         fitted = ends = None
         self._fill_readout()
         if self.path is not None and self.path.moves:
-            text += (f"<br>→ {len(self.path.moves)} moves, max deviation {self.path.deviation * 1000:.2f} mm "
-                     f"(tolerance {self.tolerance.value():.2f} mm)")
+            text += (f"<br>→ {len(self.path.moves)} moves, max deviation {self.path.deviation * 1000:.2f} mm, "
+                     f"{math.degrees(self.path.angular_deviation):.1f}° (tolerance {self.tolerance.value():.2f} mm, "
+                     f"{self.angular.value():.1f}°)")
             kept = np.array([s.position for s in self.path.samples])
             fitted = path_polyline(kept, self.path.moves)
             ends = kept[[0] + [m.targets[-1] for m in self.path.moves]]
