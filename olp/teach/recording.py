@@ -9,13 +9,14 @@ by one, and the path simplified into program moves (issue 9).
     rec.mark()                              # point-by-point: the pose now, as a teach button
     marks_edit(program, rec)                # a LIN (PTP first in an empty program) to each
 
-Simplification removes the samples where the robot stood, then lets `olp.teach.arcs.fit_moves`
-split the path into straight stretches (Douglas-Peucker within the position tolerance and the
-tool-axis angle), circular arcs (CIRC, circles fitted within the tolerance) and SPLINEs for the
-rest. The fitter is made for CAD edges, where a turn of the path direction between points is a
-corner; a hand's path wobbles from sample to sample, so LINs in a row are joined again as long
-as one chord keeps every sample within the tolerances. `Simplified.deviation` is the largest
-distance of a recorded sample from the resulting path, as a check.
+Simplification removes the samples where the robot stood, then goes along the recording: each
+move reaches as far as it holds, a LIN, or a CIRC where one goes further round an arc, and runs
+of short moves (a free curve) become SPLINEs. A move holds when every recorded sample it covers,
+the ones left out for standing included, lies within the position tolerance of the path the
+planner will make (`olp.teach.tolerance`) and the tool axis the move has near the sample is
+within the angular tolerance of the sample's. So the hand's wobble within the tolerance gives no
+extra moves, and a move never strays from the recording by more than the tolerance.
+`Simplified.deviation` and `angular_deviation` are the largest of these distances and angles.
 """
 
 from __future__ import annotations
