@@ -20,9 +20,8 @@ def check_program(program, cell, options, robot) -> list[Issue]:
         ctx.add("info", "speed", "moves without an acceleration are written without a=: the controller's "
                 "defaults apply (movej 1.4 rad/s^2, movel/movec/movep 1.2 m/s^2), the simulation used the "
                 "robot's axis limits (PTP) and 2 m/s^2 (path moves): the timing differs, the path does not")
-    signals = sorted({(s.direction, s.number, s.name) for s in cell.signals
-                      if s.name in {ins.signal for ins in program.instructions
-                                    if isinstance(ins, (SetOutput, WaitInput))}})
+    used = {ins.signal for ins in program.instructions if isinstance(ins, (SetOutput, WaitInput))}
+    signals = sorted({(s.direction, s.number, s.name) for s in cell.signals if s.name in used})
     if signals:
         ctx.add("info", "signals", "signals are written by number (0..7 standard, 8..15 configurable 0..7, "
                 "16..17 tool 0..1): " + ", ".join(f"{name} = {d}put {n}" for d, n, name in signals))

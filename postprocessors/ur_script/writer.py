@@ -356,14 +356,18 @@ def _blend_room(program, cell, solution: Solution) -> dict[int, dict[int, float]
     lengths = [math.inf] + np.sqrt((steps[:, 0] * steps[:, 0] + steps[:, 1] * steps[:, 1])
                                    + steps[:, 2] * steps[:, 2]).tolist()
     ends: list[tuple[int, int, float]] = []  # (index, slot, path to it)
+    kinds: dict[type, tuple[bool, bool]] = {}  # instruction type -> (a CIRC, a SPLINE)
     for item, length in zip(placed, lengths):
         ins = instructions[item.index]
-        if isinstance(ins, Circ) and item.slot == 0:
+        kind = kinds.get(type(ins))
+        if kind is None:
+            kind = kinds[type(ins)] = isinstance(ins, Circ), isinstance(ins, Spline)
+        if kind[0] and item.slot == 0:
             ends.append((item.index, -2, length))  # the via point: its chord joins the next
             continue
         if ends and ends[-1][1] == -2:
             length += ends.pop()[2]
-        slot = item.slot if isinstance(ins, Spline) and item.slot < len(ins.targets) - 1 else -1
+        slot = item.slot if kind[1] and item.slot < len(ins.targets) - 1 else -1
         ends.append((item.index, slot, length))
     room: dict[int, dict[int, float]] = {}
     for k, (index, slot, length) in enumerate(ends):
