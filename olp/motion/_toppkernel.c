@@ -130,7 +130,6 @@ static int lp1d(double v0, Py_ssize_t n, const double *a, const double *b, doubl
 typedef struct {
     Py_ssize_t rows;    /* per stage */
     Py_ssize_t *order;  /* rows: the order the rows are taken in */
-    double *a1, *b1;    /* rows + 4: a line's one-variable LP */
 } Work;
 
 /* Seidel's LP in (u, x): max v . (u, x) subject to a u + b x + c <= 0 (work->rows rows) and
@@ -142,7 +141,6 @@ static int lp2d(const double v[2], const double *a, const double *b, const doubl
 {
     const Py_ssize_t rows = work->rows;
     Py_ssize_t *order = work->order;
-    double *a1 = work->a1, *b1 = work->b1;
     double opt[2];
     int active[2];
     for (int i = 0; i < 2; i++) {
@@ -180,45 +178,40 @@ static int lp2d(const double v[2], const double *a, const double *b, const doubl
         const double base[2] = {-a[r] * c[r] / norm2, -b[r] * c[r] / norm2};
         const double dir[2] = {-b[r], a[r]};
         const double v_line = dir[0] * v[0] + dir[1] * v[1];
-        const Py_ssize_t n1 = 4 + k; /* the rows taken before this one, then the four bounds */
-        for (Py_ssize_t j = 0; j < n1; j++) {
+        /* the one-variable LP in t on the line: the rows taken before this one, then the bounds
+         * low u, high u, low x, high x (lp1d on rows of +-1 and -+t_j, so the same comparisons
+         * on t_j themselves: t_j = -(c_j + base . (a_j, b_j)) / (dir . (a_j, b_j))) */
+        const double bounds[4][3] = {{-1.0, 0.0, low[0]}, {1.0, 0.0, -high[0]}, {0.0, -1.0, low[1]},
+                                     {0.0, 1.0, -high[1]}};
+        double t_lo = -LINE_BOUND, t_hi = LINE_BOUND;
+        Py_ssize_t at_lo = -1, at_hi = -2;
+        for (Py_ssize_t j = 0; j < k + 4; j++) {
             double aj, bj, cj;
-            if (j == k) {
-                aj = -1.0, bj = 0.0, cj = low[0];
-            }
-            else if (j == k + 1) {
-                aj = 1.0, bj = 0.0, cj = -high[0];
-            }
-            else if (j == k + 2) {
-                aj = 0.0, bj = -1.0, cj = low[1];
-            }
-            else if (j == k + 3) {
-                aj = 0.0, bj = 1.0, cj = -high[1];
-            }
-            else {
+            if (j < k)
                 aj = a[order[j]], bj = b[order[j]], cj = c[order[j]];
-            }
+            else
+                aj = bounds[j - k][0], bj = bounds[j - k][1], cj = bounds[j - k][2];
             const double denom = dir[0] * aj + dir[1] * bj;
             const double rest = cj + base[1] * bj + base[0] * aj;
             if (denom > LP_TINY) {
-                a1[j] = 1.0;
-                b1[j] = -(-rest / denom);
+                const double t = -rest / denom;
+                if (t < t_hi)
+                    t_hi = t, at_hi = j;
             }
             else if (denom < -LP_TINY) {
-                a1[j] = -1.0;
-                b1[j] = -rest / denom;
+                const double t = -rest / denom;
+                if (t > t_lo)
+                    t_lo = t, at_lo = j;
             }
-            else {
-                if (rest > LP_SMALL)
-                    return 0; /* parallel to the line and beyond it */
-                a1[j] = 0.0;
-                b1[j] = -1.0;
+            else if (rest > LP_SMALL) {
+                return 0; /* parallel to the line and beyond it */
             }
         }
-        double t;
-        int on;
-        if (!lp1d(v_line, n1, a1, b1, -LINE_BOUND, LINE_BOUND, &t, &on))
+        if (t_lo > t_hi)
             return 0;
+        const int up = !(fabs(v_line) < LP_TINY || v_line < 0);
+        const double t = up ? t_hi : t_lo;
+        const Py_ssize_t on = up ? at_hi : at_lo;
         opt[0] = base[0] + t * dir[0];
         opt[1] = base[1] + t * dir[1];
         if (on >= 0 && on < k)
@@ -540,9 +533,8 @@ static PyObject *rest_to_rest(PyObject *self, PyObject *args)
     }
     const Py_ssize_t rows = 2 + 4 * m;
     /* one block: a, b, c (points x rows each), av, bv (points x m), x bounds, deltas, lo, hi, xs,
-     * the line's b, a1 and b1 */
-    const size_t doubles = (size_t)(3 * points * rows + 2 * points * m + 2 * points + n + 3 * points + rows +
-                                    2 * (rows + 4));
+     * the line's b */
+    const size_t doubles = (size_t)(3 * points * rows + 2 * points * m + 2 * points + n + 3 * points + rows);
     double *block = malloc(doubles * sizeof(double));
     Py_ssize_t *order = malloc((size_t)rows * sizeof(Py_ssize_t));
     if (block == NULL || order == NULL) {
@@ -577,8 +569,6 @@ static PyObject *rest_to_rest(PyObject *self, PyObject *args)
     S.line_b = p, p += rows;
     S.work.rows = rows;
     S.work.order = order;
-    S.work.a1 = p, p += rows + 4;
-    S.work.b1 = p, p += rows + 4;
     S.delta = delta;
     S.up[0] = S.up[1] = S.down[0] = S.down[1] = 0;
 
