@@ -117,7 +117,7 @@ def _constraint_classes():
 def parametrise(path: ChainPath, grid, limits, robot) -> Parametrisation:
     grid = np.array(grid, dtype=float)
     status, solved = _compiled(path, grid, limits)
-    if status == DONE and np.isfinite(solved[2, -1]):  # (else numpy's warnings of a standstill)
+    if status == DONE and math.isfinite(solved[2, -1]):  # (else numpy's warnings of a standstill)
         return Parametrisation(grid, solved[0], solved[1, :-1], solved[2])
     sd = toppra_rest_to_rest(path, grid, limits, robot) if status == NOT_TAKEN else _solution(status, solved)
     if sd is None or np.any(~np.isfinite(sd)):
@@ -261,8 +261,10 @@ class Parametrisation:
         points = np.asarray(points, dtype=float)
         out = np.empty((rows, points.size))
         if not k.evaluate(what, self.grid, self.sd, self.u, self.times, self.scale, self.scale**2,
-                          np.ascontiguousarray(points).reshape(-1), out):
+                          np.ascontiguousarray(points), out):  # (any shape: its values in order)
             return None
+        if points.ndim == 1:
+            return tuple(out)
         if points.ndim == 0:
             return tuple(row[0] for row in out)
         return tuple(row.reshape(points.shape) for row in out)
