@@ -176,7 +176,7 @@ class ArmSolver:
         ok = cands.ok
         if wants.any():
             ok = ok.copy()
-            ok[wants, :, 4] &= cands.wrist[wants] == (want[wants] & 1).astype(bool)[:, None, None]
+            ok[:, :, 4] &= (cands.wrist == (want & 1).astype(bool)[:, None, None]) | ~wants[:, None, None]
         axes = Constraints(np.full(len(want), ANY), constraints.sign, constraints.quadrant, constraints.turn)
         index = np.broadcast_to(np.arange(ok.shape[1]), ok.shape[:2])  # the branch index as the "code"
         q, found, best = choice.nearest(cands.q, ok, index, lambda: cands.deg, seeds, axes)

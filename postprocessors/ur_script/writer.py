@@ -74,6 +74,7 @@ class UrWriter:
         self.blend_room = _blend_room(program, cell, solution)
         self._placed_at_origin = self.base == self.base.identity()
         self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
+        self._heads: dict[tuple, list[str]] = {}  # a path move's (acceleration, speed) -> its a= and v=
         simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == self.robot.dof]
         rows = np.array([t.joints_sim for t in simulated]).reshape(len(simulated), self.robot.dof)
         # (instruction, slot) -> the simulated joints as written, all formatted at once
@@ -214,9 +215,12 @@ class UrWriter:
     # -- motion arguments -------------------------------------------------------------------
 
     def _path_args(self, ins, i: int, zone, slot: int = -1, check: bool = True) -> list[str]:
-        args = [] if ins.acceleration is None else [f"a={data.num(ins.acceleration)}"]
-        args.append(f"v={data.num(ins.speed)}")
-        return args + (self._blend(i, zone) if check else self._radius(zone))
+        key = (ins.acceleration, ins.speed)  # (equal values, equal text: made once)
+        head = self._heads.get(key)
+        if head is None:
+            head = self._heads[key] = ([] if ins.acceleration is None else [f"a={data.num(ins.acceleration)}"]) \
+                + [f"v={data.num(ins.speed)}"]
+        return head + (self._blend(i, zone) if check else self._radius(zone))
 
     def _blend(self, i: int, zone) -> list[str]:
         """r= for a blend, at most half the shorter of the moves before and after (the controller
