@@ -31,6 +31,7 @@ from olp.post.importing import (
 )
 from olp.program.instructions import SourceLocation
 from olp.program.targets import MAX_JOINT, CartesianTarget, JointTarget, PointRef
+from olp.robot.configuration import Branch
 from olp.postprocessors.ur_script.data import ExpressionError, Node, parse
 from olp.postprocessors.ur_script.language import (
     RULES, WORLD_FEATURE, cell_names, signal_number,
@@ -136,6 +137,9 @@ class _Reader(MarkedComments):
         self.spline: list | None = None
         self.state = _State()
         self.name = None
+        self._placed = self.base is not None and self.base != self.base.identity()  # base poses in the world
+        self._features: dict[str, tuple[_Value, str]] = {}  # a feature's value read and checked -> its frame
+        self._branches: dict[int, tuple[_Point, object]] = {}  # id of a point -> (it, the branch of its joints)
         self.full_speed = float(SETTINGS["ptp_full_speed"])
         self.full_acc = float(SETTINGS["ptp_full_acceleration"])
         if self.robot is not None:
@@ -614,7 +618,7 @@ class _Reader(MarkedComments):
     def _in_frame(self, feature: Node | None, pose: Pose, where):
         """(frame, pose in it): a feature's name is the frame; plain poses are in the robot's base."""
         if feature is None:
-            if self.base is not None and self.base != self.base.identity():
+            if self._placed:
                 return WORLD, self.base @ pose
             return WORLD, pose
         name = feature.value
@@ -623,6 +627,15 @@ class _Reader(MarkedComments):
             self.log.skip("unknown_point", f"the feature {name} is not a pose set before this line: the move is not "
                           "imported", where, motions=[where])
             return None, None
+        known = self._features.get(name)
+        if known is not None and known[0] is value:  # this value read and compared with the cell already
+            return known[1], pose
+        frame = self._feature_frame(name, value, where)
+        self._features[name] = (value, frame)
+        return frame, pose
+
+    def _feature_frame(self, name: str, value: _Value, where) -> str:
+        """The frame of a feature variable's value; a warning where it is not where the cell has it."""
         written = self._pose(value.node, value.where)
         frame = WORLD if name == self.world_name else self.map.named("frame", name, where)
         if self.cell is not None and self.base is not None and self.cell.has_frame(frame):
@@ -632,8 +645,7 @@ class _Reader(MarkedComments):
                 self.log.add("warning", "cell_data_differs", f"the feature {name} (line {value.where.line}) lies "
                              f"{dp * 1000:.3f} mm, {math.degrees(da):.3f} deg from the cell's frame {frame}: its "
                              "points are read in the cell's frame", where, once=("feature", name))
-            return frame, pose
-        return frame, pose  # without a cell: the feature's name is the frame, 'world' the cell's world
+        return frame  # without a cell: the feature's name is the frame, 'world' the cell's world
 
     def _set_tcp(self, node: Node, where) -> None:
         if len(node.items) != 1:
@@ -731,13 +743,29 @@ class _Reader(MarkedComments):
 
     def _solve(self) -> None:
         """With a cell: Cartesian points without written joints get the solution nearest the joints the
-        robot is at (as movel and the controller's IK do); written joints are checked against the pose."""
+        robot is at (as movel and the controller's IK do); written joints are checked against the pose.
+        The flange poses, the TCP of the written joints and the joints' branches in one batch each."""
         if self.robot is None:
             return
         from olp.motion.resolve import TargetResolver
 
         resolver = TargetResolver.for_cell(self.cell, self.base)
+        points = []  # (point, tool) of every Cartesian target, in program order
+        for kind, fields, targets, where, _ in self.moves:
+            for t in targets:
+                p = self.points[t.name] if isinstance(t, PointRef) else t
+                if p.joints is None and p.pose is not None:
+                    tool = fields.get("tool", FLANGE)
+                    points.append((p, tool if self.cell.has_tool(tool) else FLANGE))
+        flanges = _flanges(resolver, [(p.frame if self.cell.has_frame(p.frame) else WORLD, p.pose, tool)
+                                      for p, tool in points])
+        written = [k for k, (p, _) in enumerate(points) if p.hint is not None and not p.near]
+        reached = {}
+        if written:
+            hints = np.array([points[k][0].hint for k in written], dtype=float)
+            reached = dict(zip(written, self.robot.fk_batch(hints)[:, :3, 3]))
         q = np.asarray(self.robot.home, dtype=float)
+        k = 0
         for kind, fields, targets, where, _ in self.moves:
             for t in targets:
                 p = self.points[t.name] if isinstance(t, PointRef) else t
@@ -746,14 +774,12 @@ class _Reader(MarkedComments):
                     continue
                 if p.pose is None:
                     continue
-                tool = fields.get("tool", FLANGE)
-                tool = tool if self.cell.has_tool(tool) else FLANGE
-                frame = p.frame if self.cell.has_frame(p.frame) else WORLD
-                target = CartesianTarget(p.pose, frame)
-                flange = resolver.flange(target, tool)
+                flange, k = flanges[k], k + 1
                 if p.hint is not None and not p.near:
-                    reached = self.robot.fk(np.asarray(p.hint)).matrix
-                    gap = float(np.linalg.norm(reached[:3, 3] - flange[:3, 3]))
+                    tcp = reached.get(k - 1)
+                    if tcp is None:  # joints the solution of an earlier visit gave
+                        tcp = self.robot.fk(np.asarray(p.hint)).matrix[:3, 3]
+                    gap = float(np.linalg.norm(tcp - flange[:3, 3]))
                     if gap > 1e-5:
                         self.log.add("warning", "cell_data_differs", f"the written joints put the TCP {gap * 1000:.3f} "
                                      "mm from the written pose (with the cell's tool and frame): movej goes to the "
@@ -766,14 +792,47 @@ class _Reader(MarkedComments):
                     q = np.asarray(p.hint)
                 else:
                     self.log.add("warning", "reach", "the robot has no joint solution for this point", p.where)
+        self._branch_all()
+
+    def _branch_all(self) -> None:
+        """The branch of every point's joints (made final by `_final`), in one batch."""
+        found: dict[int, _Point] = {}
+        for _, _, targets, _, _ in self.moves:
+            for t in targets:
+                if not isinstance(t, PointRef) and t.joints is None and t.hint is not None:
+                    found[id(t)] = t
+        for p in self.points.values():
+            if p.joints is None and p.hint is not None:
+                found[id(p)] = p
+        if not found:
+            return
+        hints = [p.hint for p in found.values()]
+        if any(len(h) != self.robot.dof for h in hints):
+            return  # (_final says what is wrong, point by point)
+        codes = self.robot.branch_codes(np.array(hints, dtype=float)).tolist()
+        self._branches = {key: (p, Branch.of_code(code)) for (key, p), code in zip(found.items(), codes)}
 
     def _final(self, p: _Point):
         if p.joints is not None:
             return JointTarget(p.joints)
         branch = None
         if p.hint is not None and self.robot is not None:
-            branch = self.robot.branch(np.asarray(p.hint))
+            known = self._branches.get(id(p))
+            branch = known[1] if known is not None and known[0] is p else self.robot.branch(np.asarray(p.hint))
         return CartesianTarget(p.pose, p.frame, branch, p.hint)
+
+
+def _flanges(resolver, targets: list) -> np.ndarray:
+    """resolver.flange of each (frame, pose, tool): one stacked product per frame and tool (numpy's
+    matmul of each matrix, the numbers of one by one)."""
+    out = np.zeros((len(targets), 4, 4))
+    groups: dict[tuple[str, str], list[int]] = {}
+    for k, (frame, _, tool) in enumerate(targets):
+        groups.setdefault((frame, tool), []).append(k)
+    for (frame, tool), rows in groups.items():
+        poses = np.stack([targets[k][1].matrix for k in rows])
+        out[rows] = resolver.frame_in_base(frame) @ poses @ resolver.tool_inverse(tool)
+    return out
 
 
 def _unclosed_by_indentation(err: OlpError, raw: list[str], display: str) -> OlpError:
