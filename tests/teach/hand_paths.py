@@ -107,13 +107,11 @@ def hand_recording(shape: str, *, size: float = 0.1, speed: float = 0.08, tolera
     positions = centre + tolerance * offsets
     tilts = angular * tilts
     progress = np.linspace(0.0, 1.0, m)
-    samples = []
-    for k in range(m):
-        r = DOWN @ rotvec_to_matrix((tilts[k, 0] + turn * progress[k] / 2, tilts[k, 1], turn * progress[k]))
-        tcp = np.eye(4)
-        tcp[:3, :3], tcp[:3, 3] = r, positions[k]
-        samples.append(Sample(float(t[k]), np.zeros(6), tcp))
-    return samples
+    tcp = np.broadcast_to(np.eye(4), (m, 4, 4)).copy()
+    tcp[:, :3, :3] = DOWN @ rotvec_to_matrix(np.column_stack([tilts[:, 0] + turn * progress / 2, tilts[:, 1],
+                                                              turn * progress]))
+    tcp[:, :3, 3] = positions
+    return [Sample(float(t[k]), np.zeros(6), tcp[k]) for k in range(m)]
 
 
 def _clip(v: np.ndarray, radius: float) -> np.ndarray:

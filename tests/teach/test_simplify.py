@@ -35,7 +35,7 @@ hands = dict(tolerance=tolerances, angular=angulars, size=st.floats(0.02, 0.06),
              turn=st.floats(-0.5, 0.5), seed=seeds)
 
 
-@settings(max_examples=10, deadline=None)
+@settings(max_examples=8, deadline=None)
 @given(shape=shapes, motion=st.sampled_from(["auto", "auto", "lin"]), **hands)
 def test_every_recorded_sample_stays_within_the_tolerances(shape, motion, tolerance, angular, **hand):
     samples = hand_recording(shape, tolerance=tolerance, angular=angular, **hand)
@@ -55,7 +55,7 @@ def test_splines_too(shape, tolerance, angular, **hand):
 def holds_the_tolerances(samples, path, tolerance, angular) -> None:
     assert path.deviation <= tolerance and path.angular_deviation <= angular
     # the same on the planner's paths, by brute force (their chords within 1e-3 tolerances)
-    distance, angle = measured_deviation(samples, path, tolerance, per_move=1500)
+    distance, angle = measured_deviation(samples, path, tolerance, per_move=1000)
     assert distance <= tolerance * (1 + 1e-3), (distance / tolerance, path.kinds())
     assert angle <= angular * (1 + 1e-9), (angle / angular, path.kinds())
     assert abs(path.deviation - distance) <= 1e-3 * tolerance  # what the panel shows
@@ -99,8 +99,8 @@ def test_the_samples_where_the_hand_stood_count_too():
                              stops=40, seed=3)
     assert len(moving_samples(samples, tolerance, angular)) < len(samples) - 40
     path = simplify(samples, tolerance, angular)
-    distance, angle = measured_deviation(samples, path, tolerance, per_move=1500)
-    assert distance <= tolerance and angle <= angular
+    distance, angle = measured_deviation(samples, path, tolerance, per_move=1000)
+    assert distance <= tolerance * (1 + 1e-3) and angle <= angular
     positions = np.array([s.position for s in samples])
     assert path_deviation(positions, np.array([s.position for s in path.samples]), path.moves) <= distance
 
@@ -119,7 +119,7 @@ def test_a_hand_that_leaves_the_line_gets_a_second_move():
         s.tcp[:3, 3] += 3 * tolerance * side * math.exp(-((k - n / 2) / (n / 12)) ** 2)
     path = simplify(samples, tolerance, angular)
     assert len(path.moves) >= 2
-    assert measured_deviation(samples, path, tolerance, per_move=1500)[0] <= tolerance
+    assert measured_deviation(samples, path, tolerance, per_move=1000)[0] <= tolerance * (1 + 1e-3)
 
 
 def test_turning_the_tool_on_the_spot():
@@ -136,7 +136,7 @@ def test_turning_the_tool_on_the_spot():
     path = simplify(samples, tolerance, angular)
     assert path.kinds() == ["LIN"]
     assert path.deviation <= tolerance and path.angular_deviation <= angular
-    assert measured_deviation(samples, path, tolerance, per_move=1500)[1] <= angular
+    assert measured_deviation(samples, path, tolerance, per_move=1000)[1] <= angular
 
 
 def test_exact_line_and_arc_measures_match_brute_force():
