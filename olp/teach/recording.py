@@ -319,16 +319,16 @@ class _Fit:
         return self.tcp[self.index[k]]
 
     def errors(self, start: int, move: MoveSpec, give_up: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
-        """(distance, angle) of the samples the move from kept sample `start` covers (a SPLINE's
-        only roughly where one is sure to be further than `give_up`)."""
+        """(distance, angle) of the samples the move from kept sample `start` covers (the angles
+        infinite, a SPLINE's distances rough, where one is sure to be further than `give_up`)."""
         span = slice(self.index[start], self.index[move.targets[-1]] + 1)
         points, axes = self.points[span], self.axes[span]
         if move.kind == "LIN":
-            return line_deviations(self.pose(start), self.pose(move.targets[0]), points, axes, self.tol)
+            return line_deviations(self.pose(start), self.pose(move.targets[0]), points, axes, self.tol, give_up)
         if move.kind == "CIRC":
             via, end = move.targets
             return arc_deviations(self.pose(start), self.pose(via), self.pose(end), points, axes, self.tol,
-                                  self.circle(start, via, end))
+                                  self.circle(start, via, end), give_up)
         return spline_deviations(self.spline(start, move), points, axes, self.tol, give_up)
 
     def holds(self, start: int, move: MoveSpec) -> bool:

@@ -64,20 +64,25 @@ def _angle(cosine) -> np.ndarray:
 
 
 def line_deviations(start: np.ndarray, end: np.ndarray, points: np.ndarray, axes: np.ndarray,
-                    tolerance: float) -> tuple[np.ndarray, np.ndarray]:
-    """(distance (N,), angle (N,)) of poses (points, tool axes) from the LIN start -> end."""
+                    tolerance: float, give_up: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
+    """(distance (N,), angle (N,)) of poses (points, tool axes) from the LIN start -> end; the
+    angles infinite where a distance is over `give_up` (not worth measuring them)."""
     p0, p1 = start[:3, 3], end[:3, 3]
     d = p1 - p0
     length2 = float(d @ d)
     rel = points - p0
-    slerp = Slerp(start[:3, :3], end[:3, :3])
     if length2 <= 1e-24:  # turning on the spot: every point of the move is the start
         dist = np.linalg.norm(rel, axis=1)
+        if np.max(dist) > give_up:
+            return dist, np.full(len(points), np.inf)
         lo, hi = np.zeros(len(points)), np.ones(len(points))
-        return dist, slerp.nearest_angle(axes, lo, np.where(dist <= tolerance, hi, lo))
+        return dist, Slerp(start[:3, :3], end[:3, :3]).nearest_angle(axes, lo, np.where(dist <= tolerance, hi, lo))
     u = rel @ d / length2
     nearest = np.clip(u, 0.0, 1.0)
     dist = np.linalg.norm(rel - nearest[:, None] * d, axis=1)
+    if np.max(dist) > give_up:
+        return dist, np.full(len(points), np.inf)
+    slerp = Slerp(start[:3, :3], end[:3, :3])
     across2 = np.maximum(np.einsum("ij,ij->i", rel, rel) - u * u * length2, 0.0)
     half = np.sqrt(np.maximum(tolerance * tolerance - across2, 0.0) / length2)
     lo, hi = np.clip(u - half, 0.0, 1.0), np.clip(u + half, 0.0, 1.0)
@@ -95,9 +100,10 @@ def circle_of(start: np.ndarray, via: np.ndarray, end: np.ndarray):
 
 
 def arc_deviations(start: np.ndarray, via: np.ndarray, end: np.ndarray, points: np.ndarray, axes: np.ndarray,
-                   tolerance: float, circle=None) -> tuple[np.ndarray, np.ndarray]:
-    """(distance, angle) of poses from the CIRC start -> via -> end (4x4 each); the slerp's
-    fraction is the swept angle's, as the planner's ArcPath has it."""
+                   tolerance: float, circle=None, give_up: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
+    """(distance, angle) of poses from the CIRC start -> via -> end (4x4 each) on `circle`
+    (default: the one through their positions); the slerp's fraction is the swept angle's, as
+    the planner's ArcPath has it. Angles infinite where a distance is over `give_up`."""
     circle = circle or circle_of(start[:3, 3], via[:3, 3], end[:3, 3])
     if circle is None:
         inf = np.full(len(points), np.inf)
@@ -114,6 +120,8 @@ def arc_deviations(start: np.ndarray, via: np.ndarray, end: np.ndarray, points: 
     to_end = np.linalg.norm(points - end[:3, 3], axis=1)
     dist = np.where(on, np.sqrt(height ** 2 + (rho - radius) ** 2), np.minimum(to_start, to_end))
     nearest = np.where(on, theta, np.where(to_start <= to_end, 0.0, sweep))
+    if np.max(dist) > give_up:
+        return dist, np.full(len(points), np.inf)
     # where the arc is within the tolerance: |phi - theta| <= delta (mod 2 pi)
     with np.errstate(divide="ignore", invalid="ignore"):
         k = (height ** 2 + rho ** 2 + radius ** 2 - tolerance ** 2) / (2.0 * radius * rho)
