@@ -18,8 +18,10 @@
  *    forward pass with toppra's remedy for a stage made infeasible by rounding (MAX_TRIES times
  *    x - TINY or 0.999 x) and its margin on the next x (x - TINY or 0.9999 x).
  *
- * Written from the algorithm's description and toppra's documented tolerances; the Python path
- * (toppra itself) stays the reference and tests/motion/test_topp_kernel.py holds the two equal.
+ * Our own code for the operations of toppra's seidel solver (its Cython source, toppra 0.6's
+ * cy_seidel_solverwrapper.pyx, read for the order of the operations and the tolerances), and of
+ * scipy's PPoly evaluation; the Python path (toppra itself, pinned 0.6.10) stays the reference and
+ * tests/motion/test_topp_kernel.py holds the two equal to the bit.
  * Build with -ffp-contract=off: a fused multiply-add would change the last bits.
  *
  * No numpy C API: arrays come in through the buffer protocol (C-contiguous float64); an array the
