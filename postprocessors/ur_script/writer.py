@@ -75,6 +75,7 @@ class UrWriter:
         self._placed_at_origin = self.base == self.base.identity()
         self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
         self._heads: dict[tuple, list[str]] = {}  # a path move's (acceleration, speed) -> its a= and v=
+        self._end_room = {i: room[-1] for i, room in self.blend_room.items() if -1 in room}  # at moves' ends
         simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == self.robot.dof]
         rows = np.array([t.joints_sim for t in simulated]).reshape(len(simulated), self.robot.dof)
         # (instruction, slot) -> the simulated joints as written, all formatted at once
@@ -152,7 +153,8 @@ class UrWriter:
     @emit.register
     def _(self, ins: Lin, i: int) -> None:
         item = self.solution.at(i, 0)
-        self._set_tool(ins.tool)
+        if ins.tool != self.tcp:
+            self._set_tool(ins.tool)
         target, note = self._pose_target(item)
         self.add("movel", note, target=target, args=", ".join(self._path_args(ins, i, ins.zone)))
 
@@ -227,7 +229,7 @@ class UrWriter:
         refuses larger ones): a larger zone is written as that half, with a warning."""
         if zone is None:
             return []
-        room = self.blend_room.get(i, {}).get(-1, math.inf)
+        room = self._end_room.get(i, math.inf)
         if zone > room:
             written = math.floor(room * 1e6) / 1e6
             self._issue("warning", "clipped", f"{label(self.program, i)}: a blend radius of {zone * 1000:g} mm is "
@@ -259,8 +261,10 @@ class UrWriter:
 
     def _pose_target(self, item: TargetSolution) -> tuple[str, str]:
         """A path move's target: the pose in its feature, and the joints as annotation if inline."""
-        pose = self._in_feature(data.pose_text(item.text), item.frame)
-        q = None if item.joints_sim is None else self._joints(item)
+        wrap = self._features.get(item.frame)
+        pose = self._in_feature(data.pose_text(item.text), item.frame) if wrap is None else \
+            f"{wrap[0]}p[{', '.join(item.text)}]{wrap[1]}"  # (data.pose_text in its feature)
+        q = None if item.joints_sim is None else self._joints_text.get((item.index, item.slot)) or self._joints(item)
         if item.point is None:
             return pose, "" if q is None else f"q={q}"
         value = (pose, q) if q is not None else (pose,)
