@@ -132,16 +132,19 @@ static int phase_init(PhaseObject *self, PyObject *args, PyObject *kw)
         return -1;
     for (int b = 0; b < NB; b++) {
         int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (is_written(b) ? PyBUF_WRITABLE : 0);
-        if (PyObject_GetBuffer(objs[b], &self->views[b], flags) < 0)
-            return -1;
-        self->held = b + 1;
-        const char *format = self->views[b].format;
-        const int wanted = is_int(b) ? (format && (!strcmp(format, "l") || !strcmp(format, "q"))) &&
-                                           self->views[b].itemsize == 8
-                                     : format && !strcmp(format, "d");
+        int wanted = PyObject_GetBuffer(objs[b], &self->views[b], flags) == 0;
+        if (wanted) {
+            self->held = b + 1;
+            const char *format = self->views[b].format;
+            wanted = is_int(b) ? (format && (!strcmp(format, "l") || !strcmp(format, "q"))) &&
+                                     self->views[b].itemsize == 8
+                               : format && !strcmp(format, "d");
+        } else {
+            PyErr_Clear();
+        }
         if (!wanted) {
-            PyErr_Format(PyExc_TypeError, "Phase: %s must be a C-contiguous %s array", NAMES[b],
-                         is_int(b) ? "int64" : "float64");
+            PyErr_Format(PyExc_TypeError, "Phase: %s must be a C-contiguous%s %s array", NAMES[b],
+                         is_written(b) ? " writable" : "", is_int(b) ? "int64" : "float64");
             return -1;
         }
     }

@@ -337,12 +337,14 @@ class World:
                                                    physicsClientId=self.client)
 
     def reset(self) -> None:
-        """Every part back where the cell puts it, none gripped."""
-        for name in list(self.gripped):
+        """Every part back where the cell puts it, none gripped (a part gripped until now is moved
+        back too: its body went with the flange, though its pose in `part_poses` stayed)."""
+        gripped = list(self.gripped)
+        for name in gripped:
             self._forget_boxes(name)
         self.gripped.clear()
         for name, pose in self._initial_poses.items():
-            if self.part_poses[name] is not pose:
+            if self.part_poses[name] is not pose or name in gripped:
                 self._forget_boxes(name)
                 self.part_poses[name] = pose
                 self.p.resetBasePositionAndOrientation(self.uid(name), *pb_pose(pose), physicsClientId=self.client)

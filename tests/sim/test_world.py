@@ -92,6 +92,24 @@ def test_a_gripped_part_moves_with_the_flange_and_stays_where_released():
         assert world.part_pose("box_1").isclose(before, 1e-9, 1e-9)
 
 
+def test_reset_puts_back_a_part_still_gripped():
+    """A part gripped until the reset (a check ending with it on the gripper) lies where the cell
+    puts it again, in PyBullet too: the next check's distances to it are from there."""
+    cell, _ = demo("abb_pick_and_place")
+    with World(cell) as world:
+        uid = world.uid("box_1")
+        world.set_joints(world.robot.home)
+        made = world.p.getBasePositionAndOrientation(uid, physicsClientId=world.client)
+        world.grip("box_1")
+        world.set_joints(world.robot.home + np.radians([30, 0, 0, 0, 0, 0]))
+        carried = world.p.getBasePositionAndOrientation(uid, physicsClientId=world.client)
+        assert not np.allclose(carried[0], made[0], atol=1e-3)
+        world.reset()
+        back = world.p.getBasePositionAndOrientation(uid, physicsClientId=world.client)
+        assert np.allclose(back[0], made[0], atol=1e-9) and np.allclose(back[1], made[1], atol=1e-9)
+        assert "box_1" not in world.gripped
+
+
 def test_closest_names_bodies_and_links():
     cell, _ = demo("collision_demo")
     with World(cell) as world:
