@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from olp.geometry import rotvec_to_matrix
 from olp.teach.recording import Sample, moving_samples, path_deviation, simplify
-from olp.teach.tolerance import arc_deviations, line_deviations
+from olp.teach.tolerance import Slerp, arc_deviations, line_deviations
 from tests.teach.hand_paths import DOWN, hand_recording, measured_deviation
 
 MM = 1e-3
@@ -152,11 +152,13 @@ def test_exact_line_and_arc_measures_match_brute_force():
     from olp.motion.circ import ArcPath
     from olp.motion.lin import LinePath
 
+    u = np.linspace(0.0, 1.0, 4001)
+    turned = LinePath(start, end).rotations(u)[:, :, 2]
+    assert np.allclose(Slerp(start[:3, :3], end[:3, :3]).axes(u), turned, atol=1e-12)  # the planner's slerp
     for measure, path in ((lambda: line_deviations(start, end, points, axes, tolerance), LinePath(start, end)),
                           (lambda: arc_deviations(start, via, end, points, axes, tolerance),
                            ArcPath(start, via[:3, 3], end))):
         distance, angle = measure()
-        u = np.linspace(0.0, 1.0, 4001)
         p, z = path.positions(u), path.rotations(u)[:, :, 2]
         gap = np.linalg.norm(points[:, None] - p[None], axis=2)
         assert np.allclose(distance, gap.min(axis=1), atol=1e-6)
