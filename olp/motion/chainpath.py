@@ -55,22 +55,22 @@ def piece_limits(robot, pieces, override) -> np.ndarray:
 
 
 def spline_terms(c: np.ndarray, z: np.ndarray, orders) -> list[np.ndarray]:
-    """Derivatives `orders` of the polynomials with coefficients c (k, ...; highest power first)
-    at the offsets z from their breakpoints (z broadcast against c[0]), term by term as scipy's
-    PPoly evaluation sums them (c * z^p * p!/(p - nu)!, the powers built up by multiplication,
-    from 0): the same numbers."""
-    k = c.shape[0]
+    """Derivatives `orders` of the polynomials with coefficients c (k arrays or floats; highest
+    power first) at the offsets z from their breakpoints (z broadcast against c[0]), term by term
+    as scipy's PPoly evaluation sums them (c * z^p * p!/(p - nu)!, the powers built up by
+    multiplication, from 0): the same numbers."""
+    k = len(c)
     powers = [None, z]  # z^0 (a factor 1, left out), z^1, ...
     for _ in range(2, k):
         powers.append(powers[-1] * powers[1])
     out = []
     for nu in orders:
-        res = 0.0
+        res = 0.0 if nu < k else np.zeros_like(c[0])
         for p in range(nu, k):
             term = c[k - 1 - p] if p == nu else c[k - 1 - p] * powers[p - nu]
             factor = math.perm(p, nu)
             res = res + (term * float(factor) if factor != 1 else term)
-        out.append(res if nu < k else np.zeros(c.shape[1:]))
+        out.append(res)
     return out
 
 
@@ -157,25 +157,11 @@ class ChainPath:
         return self._at_samples[order]
 
     def _last_sample(self) -> list[np.ndarray]:
-        """The derivatives of orders 0-3 at the last sample, at the end of the last polynomial: the
-        arithmetic of `spline_terms` in floats (a handful of numbers)."""
-        c = self._c[:, -1, :].T.tolist()  # per axis, highest power first
-        k, z = len(c[0]), float(self.s[-1] - self.s[-2])
-        powers = [1.0, z]
-        for _ in range(2, k):
-            powers.append(powers[-1] * z)
-        out = []
-        for nu in range(4):
-            row = []
-            for coef in c:
-                res = 0.0
-                for p in range(nu, k):
-                    term = coef[k - 1 - p] if p == nu else coef[k - 1 - p] * powers[p - nu]
-                    factor = math.perm(p, nu)
-                    res = res + (term * float(factor) if factor != 1 else term)
-                row.append(res)
-            out.append(np.array(row))
-        return out
+        """The derivatives of orders 0-3 at the last sample, at the end of the last polynomial,
+        axis by axis in floats (a handful of numbers: quicker than arrays, the same arithmetic)."""
+        z = float(self.s[-1] - self.s[-2])
+        axes = [spline_terms(coef, z, range(4)) for coef in self._c[:, -1, :].T.tolist()]
+        return [np.array([axis[nu] for axis in axes], dtype=float) for nu in range(4)]
 
     def sample_rates(self) -> tuple[np.ndarray, np.ndarray]:
         """tcp_rates at the samples (computed once; smooth, so other points interpolate them)."""
