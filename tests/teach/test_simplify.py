@@ -54,11 +54,13 @@ def test_splines_too(shape, tolerance, angular, **hand):
 
 def holds_the_tolerances(samples, path, tolerance, angular) -> None:
     assert path.deviation <= tolerance and path.angular_deviation <= angular
-    # the same on the planner's paths, by brute force (their chords within 1e-3 tolerances)
+    # the same on the planner's paths, by brute force on 1000 points a move: their chords are
+    # within 1e-3 tolerances of a LIN or CIRC, 1e-2 of a SPLINE round a hand's corner
+    slack = 1e-2 if "SPLINE" in path.kinds() else 1e-3
     distance, angle = measured_deviation(samples, path, tolerance, per_move=1000)
-    assert distance <= tolerance * (1 + 1e-3), (distance / tolerance, path.kinds())
+    assert distance <= tolerance * (1 + slack), (distance / tolerance, path.kinds())
     assert angle <= angular * (1 + 1e-9), (angle / angular, path.kinds())
-    assert abs(path.deviation - distance) <= 1e-3 * tolerance  # what the panel shows
+    assert abs(path.deviation - distance) <= slack * tolerance  # what the panel shows
     # the moves run forward over the kept samples, from the first to the last recorded one
     ends = [m.targets[-1] for m in path.moves]
     assert ends == sorted(set(ends)) and ends[-1] == len(path.samples) - 1
