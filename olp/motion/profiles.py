@@ -178,9 +178,30 @@ class JointProfilePtp:
 
     def sample(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         t = np.asarray(t, dtype=float)
-        cols = [p.at(t) for p in self.profiles]
-        s, v, a = (np.stack([c[k] for c in cols], axis=-1) for k in range(3))
+        if t.ndim == 1 and self.profiles and all(p.shape == "trapezoid" for p in self.profiles):
+            s, v, a = trapezoids_at(self.profiles, t)
+        else:
+            cols = [p.at(t) for p in self.profiles]
+            s, v, a = (np.stack([c[k] for c in cols], axis=-1) for k in range(3))
         return self.q0 + self.direction * s, self.direction * v, self.direction * a
+
+
+def trapezoids_at(profiles: list[Profile], t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Profile.at of several trapezoid profiles at the times t (N,), all axes at once (N, n):
+    its operations, element by element, so the same numbers."""
+    distance, velocity, peak, t_a, t_e, t_v = (np.array(x) for x in zip(*[
+        (p.distance, p.velocity, p.acceleration, p.t_a, p.t_e, p.t_v) for p in profiles]))
+    t = np.minimum(np.maximum(t[:, None], 0.0), t_e)  # (np.clip)
+    half = 0.5 * peak
+    back = t_e - t
+    rising, falling = t < t_a, t > t_v
+    s = np.where(rising, half * t * t, np.where(falling, distance - half * back * back, velocity * (t - 0.5 * t_a)))
+    v = np.where(rising, peak * t, np.where(falling, peak * back, velocity))
+    a = np.where(rising, peak, np.where(falling, -peak, 0.0))
+    still = t_e == 0.0  # Profile.at: at rest throughout
+    if still.any():
+        s, v, a = (np.where(still, 0.0, x) for x in (s, v, a))
+    return s, v, a
 
 
 class JerkLimitedPtp:

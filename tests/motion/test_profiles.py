@@ -16,6 +16,7 @@ from olp.motion.profiles import (
     sine,
     synchronous_velocity,
     trapezoid,
+    trapezoids_at,
 )
 
 DEG = math.pi / 180
@@ -129,6 +130,23 @@ def test_profile_ptp_never_exceeds_limits(delta, shape, sync):
     assert np.all(np.abs(qd) <= v * (1 + 1e-9)) and np.all(np.abs(qdd) <= a * (1 + 1e-9))
     assert q[-1] == pytest.approx(q0 + np.array(delta), abs=1e-12)
     assert np.allclose(qd[[0, -1]], 0, atol=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.one_of(st.just(0.0), st.floats(-3, 3)), min_size=1, max_size=7),
+       st.sampled_from(["asynchronous", "synchronous", "full"]))
+def test_trapezoids_at_once_are_each_profiles_own(delta, sync):
+    """The trapezoid PTP's axes sampled at once (trapezoids_at) give Profile.at's numbers, in the
+    same process to the bit: before, on and after the phases' ends, an axis at rest included."""
+    n = len(delta)
+    v, a = np.linspace(1.0, 3.0, n), np.linspace(4.0, 12.0, n)
+    profiles = JointProfilePtp(np.zeros(n), np.array(delta), v, a, "trapezoid", sync).profiles
+    t_end = max(p.t_e for p in profiles)
+    t = np.concatenate([np.linspace(-0.1, t_end + 0.1, 101), [p.t_a for p in profiles], [p.t_v for p in profiles]])
+    at_once = trapezoids_at(profiles, t)
+    for k, p in enumerate(profiles):
+        for mine, own in zip(at_once, p.at(t)):
+            np.testing.assert_array_equal(mine[:, k], own)
 
 
 def test_jerk_limited_ptp_is_time_optimal_and_within_limits():
