@@ -352,6 +352,8 @@ class _Fit:
     # -- LIN and CIRC, each as far as it holds ------------------------------------------------
 
     def moves(self, motion: str) -> list[MoveSpec]:
+        """From the first kept sample on, each move as far as it holds: a LIN, or ('auto') a
+        CIRC where one reaches further."""
         out: list[MoveSpec] = []
         start = 0
         while start < self.last:
@@ -438,6 +440,8 @@ class _Fit:
         return out
 
     def weak(self, start: int, move: MoveSpec) -> bool:
+        """A move that is no evidence of a line or an arc by itself: a LIN over a few kept
+        samples, a CIRC of a small sweep (a free curve falls apart into such moves)."""
         if move.kind == "LIN":
             return move.targets[0] - start <= WEAK_LINE_CHORDS
         circle = self.circle(start, *move.targets)
