@@ -143,8 +143,6 @@ class ChainPath:
         """path.spline(self.s, order), kept: at a knot the offset is 0 and only one term is left
         (the last sample lies at the end of the last polynomial)."""
         if order not in self._at_samples:
-            if not self._at_samples:
-                self._last = self._last_sample()
             c, k = self._c, self._c.shape[0]
             out = np.zeros((len(self.s), c.shape[2]))
             if order < k:
@@ -152,16 +150,9 @@ class ChainPath:
                 if order > 1:
                     out[:-1] *= float(math.factorial(order))
                 out[:-1] += 0.0  # (scipy's sum starts from 0: no negative zero)
-            out[-1] = self._last[order] if order < 4 else self.derivatives(self.s[-1:], (order,))[0][0]
+            out[-1] = spline_terms(c[:, -1], float(self.s[-1] - self.s[-2]), (order,))[0]  # (the last sample)
             self._at_samples[order] = out
         return self._at_samples[order]
-
-    def _last_sample(self) -> list[np.ndarray]:
-        """The derivatives of orders 0-3 at the last sample, at the end of the last polynomial,
-        axis by axis in floats (a handful of numbers: quicker than arrays, the same arithmetic)."""
-        z = float(self.s[-1] - self.s[-2])
-        axes = [spline_terms(coef, z, range(4)) for coef in self._c[:, -1, :].T.tolist()]
-        return [np.array([axis[nu] for axis in axes], dtype=float) for nu in range(4)]
 
     def sample_rates(self) -> tuple[np.ndarray, np.ndarray]:
         """tcp_rates at the samples (computed once; smooth, so other points interpolate them)."""

@@ -26,7 +26,6 @@ class _Path:
     derivatives = chainpath.ChainPath.derivatives
     at_samples = chainpath.ChainPath.at_samples
     sample_of = chainpath.ChainPath.sample_of
-    _last_sample = chainpath.ChainPath._last_sample
 
     def __init__(self, spline: PPoly) -> None:
         self.spline, self.s = spline, spline.x
