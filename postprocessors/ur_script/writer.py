@@ -357,30 +357,38 @@ def _blend_room(program, cell, solution: Solution) -> dict[int, dict[int, float]
     the move's end; a spline's inner points by their slot): half the shorter of the TCP paths that
     meet at the point (chords; an arc by its two chords)."""
     instructions = program.instructions
-    placed = [t for t in solution.items if t.cartesian or t.joints_sim is not None]  # the points with a TCP
+    placed = [t for t in solution.items if t.pose is not None or t.joints_sim is not None]  # the points with a TCP
     positions = _tcp_positions(program, cell, solution, placed)
     steps = np.diff(positions, axis=0)
     # the root of each step's dot product, as np.linalg.norm of one vector takes it
     lengths = [math.inf] + np.sqrt((steps[:, 0] * steps[:, 0] + steps[:, 1] * steps[:, 1])
                                    + steps[:, 2] * steps[:, 2]).tolist()
-    ends: list[tuple[int, int, float]] = []  # (index, slot, path to it)
-    kinds: dict[type, tuple[bool, bool]] = {}  # instruction type -> (a CIRC, a SPLINE)
+    ends: list[list] = []  # [index, slot, path to it]
+    kinds: dict[type, int] = {}  # instruction type -> 1 a CIRC, 2 a SPLINE, 0 another
+    via = False  # the last end is a CIRC's via point: its chord joins the next
     for item, length in zip(placed, lengths):
-        ins = instructions[item.index]
+        index = item.index
+        ins = instructions[index]
         kind = kinds.get(type(ins))
         if kind is None:
-            kind = kinds[type(ins)] = isinstance(ins, Circ), isinstance(ins, Spline)
-        if kind[0] and item.slot == 0:
-            ends.append((item.index, -2, length))  # the via point: its chord joins the next
+            kind = kinds[type(ins)] = 1 if isinstance(ins, Circ) else 2 if isinstance(ins, Spline) else 0
+        if kind == 1 and item.slot == 0:
+            ends.append([index, -2, length])
+            via = True
             continue
-        if ends and ends[-1][1] == -2:
+        if via:
             length += ends.pop()[2]
-        slot = item.slot if kind[1] and item.slot < len(ins.targets) - 1 else -1
-        ends.append((item.index, slot, length))
+            via = False
+        ends.append([index, item.slot if kind == 2 and item.slot < len(ins.targets) - 1 else -1, length])
     room: dict[int, dict[int, float]] = {}
-    for k, (index, slot, length) in enumerate(ends):
-        after = ends[k + 1][2] if k + 1 < len(ends) else math.inf
-        room.setdefault(index, {})[slot] = 0.5 * min(length, after)
+    after = [end[2] for end in ends[1:]] + [math.inf]
+    for (index, slot, length), next_length in zip(ends, after):
+        half = 0.5 * (length if length < next_length else next_length)  # (min of the two, the first of equals)
+        at = room.get(index)
+        if at is None:
+            room[index] = {slot: half}
+        else:
+            at[slot] = half
     return room
 
 
@@ -389,17 +397,21 @@ def _tcp_positions(program, cell, solution: Solution, items: list[TargetSolution
     (R x + p, without composing the orientations; the points of one frame in one stacked product,
     numpy's matmul of each row as for one), a joint target's by forward kinematics."""
     out = np.zeros((len(items), 3))
-    frames: dict[str, list[int]] = {}
+    frames: dict[str, tuple[list[int], list]] = {}  # frame -> its items' rows and positions
     for k, item in enumerate(items):
-        if item.cartesian:
-            frames.setdefault(item.frame, []).append(k)
+        pose = item.pose
+        if pose is not None:
+            group = frames.get(item.frame)
+            if group is None:
+                group = frames[item.frame] = ([], [])
+            group[0].append(k)
+            group[1].append(pose.position)
         else:
             tool = cell.tool(program.instructions[item.index].tool).tcp
             out[k] = (solution.base @ solution.robot.fk(item.joints_sim) @ tool).position
-    for frame, rows in frames.items():
+    for frame, (rows, local) in frames.items():
         pose = cell.frame_pose(frame)
-        local = np.array([items[k].pose.position for k in rows], dtype=float)
-        out[rows] = np.matmul(pose.rotation[None], local[:, :, None])[:, :, 0] + pose.p
+        out[rows] = np.matmul(pose.rotation[None], np.array(local, dtype=float)[:, :, None])[:, :, 0] + pose.p
     return out
 
 
