@@ -108,8 +108,10 @@ def _first_of_equals(q: np.ndarray) -> np.ndarray:
     the two elbow roots); only pairs within 2e-8 on every axis are rounded."""
     keep = np.ones(q.shape[:2], bool)
     total = q @ _WEIGHTS[:q.shape[-1]]  # NaN where unreachable: compares False
-    near = np.abs(total[:, :, None] - total[:, None, :]) <= 2e-8 * _WEIGHTS.sum() + 1e-12
-    for n, i, j in zip(*np.nonzero(np.triu(near, 1))):
+    first, second = np.triu_indices(q.shape[1], 1)  # every pair once, in order
+    near = np.abs(total[:, first] - total[:, second]) <= 2e-8 * _WEIGHTS.sum() + 1e-12
+    for n, pair in zip(*np.nonzero(near)):
+        i, j = first[pair], second[pair]
         if keep[n, i] and np.all(np.abs(q[n, j] - q[n, i]) <= 2e-8) and _rounded(q[n, i]) == _rounded(q[n, j]):
             keep[n, j] = False
     return keep
