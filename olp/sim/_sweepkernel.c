@@ -217,26 +217,21 @@ static int phase_init(PhaseObject *self, PyObject *args, PyObject *kw)
     return 0;
 }
 
-/* three floats of a sequence into out */
-static int three(PyObject *seq, double *out)
+/* n floats of a sequence into out */
+static int numbers(PyObject *seq, double *out, Py_ssize_t n, const char *what)
 {
-    PyObject *fast = PySequence_Fast(seq, "a box corner must be a sequence");
+    PyObject *fast = PySequence_Fast(seq, what);
     if (!fast)
         return -1;
-    if (PySequence_Fast_GET_SIZE(fast) != 3) {
-        Py_DECREF(fast);
-        PyErr_SetString(PyExc_ValueError, "a box corner or position must have 3 numbers");
-        return -1;
-    }
-    for (int i = 0; i < 3; i++) {
+    int bad = PySequence_Fast_GET_SIZE(fast) != n;
+    if (bad)
+        PyErr_Format(PyExc_ValueError, "%s (%zd numbers)", what, n);
+    for (Py_ssize_t i = 0; !bad && i < n; i++) {
         out[i] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(fast, i));
-        if (out[i] == -1.0 && PyErr_Occurred()) {
-            Py_DECREF(fast);
-            return -1;
-        }
+        bad = out[i] == -1.0 && PyErr_Occurred();
     }
     Py_DECREF(fast);
-    return 0;
+    return bad ? -1 : 0;
 }
 
 /* the rotation of few_gaps' carried boxes, from the flange quaternion (x, y, z, w) */
@@ -273,8 +268,8 @@ static const double *box_of(PhaseObject *self, Py_ssize_t r, const double *posit
         int bad = PySequence_Fast_GET_SIZE(fast) != 2;
         if (bad)
             PyErr_SetString(PyExc_ValueError, "getAABB must give (lo, hi)");
-        bad = bad || three(PySequence_Fast_GET_ITEM(fast, 0), box) < 0 ||
-              three(PySequence_Fast_GET_ITEM(fast, 1), box + 3) < 0;
+        bad = bad || numbers(PySequence_Fast_GET_ITEM(fast, 0), box, 3, "a box corner must be a sequence") < 0 ||
+              numbers(PySequence_Fast_GET_ITEM(fast, 1), box + 3, 3, "a box corner must be a sequence") < 0;
         Py_DECREF(fast);
         if (bad)
             return NULL;
@@ -410,35 +405,46 @@ static int measure(PhaseObject *self, Py_ssize_t k, double gap, double *distance
     return 0;
 }
 
-/* _Sweeper._due of pair k after `budget` (m) from `now` (samples j - 1, j around it) */
-static void due_of(PhaseObject *self, Py_ssize_t k, double now, Py_ssize_t j, double budget)
+/* bisect_left(a, x, lo, hi): the first index from lo on whose value is not below x */
+static Py_ssize_t bisect_left(const double *a, double x, Py_ssize_t lo, Py_ssize_t hi)
+{
+    while (lo < hi) {
+        const Py_ssize_t mid = (lo + hi) / 2;
+        if (a[mid] < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* The due time of pair k after `budget` (m) from `now` (samples j - 1, j around it), or past the
+ * phase's last sample the budget left there: _Sweeper._due, or with `in_phase` _Sweeper._dues (the
+ * same arithmetic; they differ only where a search ended at the phase's first sample, which a
+ * positive budget never lets happen: index -1 is then the last of the phase's samples for _dues,
+ * the sample before the phase for _due) */
+static void due_of(PhaseObject *self, Py_ssize_t k, double now, Py_ssize_t j, double budget, int in_phase)
 {
     const double *times = F64(self, B_TIMES), *cumulative = F64(self, B_MATRIX) + I64(self, B_ROW)[k] * self->width;
     const Py_ssize_t n = self->width, i0 = self->i0;
     const double t0 = times[j - 1], t1 = times[j];
     const double s = t1 <= t0 ? 0.0 : clamped((now - t0) / (t1 - t0), 0.0, 1.0);
     j -= i0;
-    const double target = cumulative[j - 1] + s * (cumulative[j] - cumulative[j - 1]) + budget;
-    Py_ssize_t lo = j - 1, hi = n; /* bisect_left(cumulative, target, j - 1) */
-    while (lo < hi) {
-        const Py_ssize_t mid = (lo + hi) / 2;
-        if (cumulative[mid] < target)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    if (lo >= n) {
+    const double c0 = cumulative[j - 1];
+    const double target = c0 + s * (cumulative[j] - c0) + budget;
+    const Py_ssize_t i = bisect_left(cumulative, target, j - 1, n);
+    if (i >= n) { /* not within the phase: the next one goes on with what is left */
         F64(self, B_LEFT)[k] = target - cumulative[n - 1];
         F64(self, B_DUE)[k] = times[self->i1];
         return;
     }
     F64(self, B_LEFT)[k] = NAN;
-    /* (Python's index -1: the last of cumulative; t[i0 - 1], the whole path's last if i0 is 0) */
-    const double w0 = cumulative[lo >= 1 ? lo - 1 : n - 1], w1 = cumulative[lo];
-    const Py_ssize_t before = i0 + lo - 1 >= 0 ? i0 + lo - 1 : self->samples - 1;
-    const double frac = w1 <= w0 ? 0.0 : (target - w0) / (w1 - w0);
-    const double when = times[before] + frac * (times[i0 + lo] - times[before]);
-    F64(self, B_DUE)[k] = now > when ? now : when; /* max(now, when) */
+    const Py_ssize_t below = i >= 1 ? i0 + i - 1 : in_phase ? i0 + n - 1 : i0 - 1 >= 0 ? i0 - 1 : self->samples - 1;
+    const double w0 = cumulative[i >= 1 ? i - 1 : n - 1], w1 = cumulative[i], a = times[below];
+    const double frac = in_phase ? (w1 > w0 ? (target - w0) / (w1 - w0) : 0.0)  /* (their own tests) */
+                                 : (w1 <= w0 ? 0.0 : (target - w0) / (w1 - w0));
+    const double when = a + frac * (times[i0 + i] - a);
+    F64(self, B_DUE)[k] = when > now ? when : now;
 }
 
 /* step(now, j, position, quaternion): the state at `now` (path samples j - 1, j around it) */
@@ -464,37 +470,17 @@ static PyObject *phase_step(PhaseObject *self, PyObject *args)
     PyObject *slow = PyList_New(0);
     if (!slow || !count)
         return slow;
-    if (three(where, position) < 0)
+    if (numbers(where, position, 3, "the flange position must be a sequence") < 0 ||
+        numbers(turn, quaternion, 4, "the flange quaternion must be a sequence") < 0)
         goto fail;
-    {
-        PyObject *fast = PySequence_Fast(turn, "the flange quaternion must be a sequence");
-        if (!fast)
-            goto fail;
-        int bad = PySequence_Fast_GET_SIZE(fast) != 4;
-        if (bad)
-            PyErr_SetString(PyExc_ValueError, "the flange quaternion must have 4 numbers");
-        for (int i = 0; !bad && i < 4; i++) {
-            quaternion[i] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(fast, i));
-            bad = quaternion[i] == -1.0 && PyErr_Occurred();
-        }
-        Py_DECREF(fast);
-        if (bad)
-            goto fail;
-    }
     memset(self->fetched, 0, self->rows);
     double rotation[3][3];
     int rotated = 0;
     for (Py_ssize_t i = 0; i < count; i++)
         if (pair_gap(self, self->ks[i], position, quaternion, rotation, &rotated, &self->gaps[i]) < 0)
             goto fail;
-    /* _dues' place of the state between samples j - 1 and j */
-    const double *times = F64(self, B_TIMES), *matrix = F64(self, B_MATRIX), *reach = F64(self, B_REACH),
-                 *margin = F64(self, B_MARGIN), *contact = F64(self, B_CONTACT);
-    const int64_t *status = I64(self, B_STATUS), *row = I64(self, B_ROW);
-    const double t0 = times[j - 1], t1 = times[j];
-    const double s = t1 <= t0 ? 0.0 : clamped((now - t0) / (t1 - t0), 0.0, 1.0);
-    const Py_ssize_t jj = j - self->i0, before = jj - 1, n = self->width;
-    const double *phase_times = times + self->i0, end = times[self->i1];
+    const double *reach = F64(self, B_REACH), *margin = F64(self, B_MARGIN), *contact = F64(self, B_CONTACT);
+    const int64_t *status = I64(self, B_STATUS);
     for (Py_ssize_t i = 0; i < count; i++) {
         const Py_ssize_t k = self->ks[i];
         const double gap = self->gaps[i];
@@ -509,7 +495,7 @@ static PyObject *phase_step(PhaseObject *self, PyObject *args)
                 double budget = distance - margin[k];
                 if (self->min_motion > budget)
                     budget = self->min_motion;
-                due_of(self, k, now, j, budget);
+                due_of(self, k, now, j, budget, 0);
                 continue;
             }
             PyObject *item = Py_BuildValue("(ndO)", k, distance, point ? point : Py_None);
@@ -524,28 +510,8 @@ static PyObject *phase_step(PhaseObject *self, PyObject *args)
         double budget = gap - margin[k];
         if (self->min_motion > budget)
             budget = self->min_motion;
-        const double *cumulative = matrix + row[k] * n;
-        const double c0 = cumulative[before];
-        const double target = c0 + s * (cumulative[jj] - c0) + budget;
-        Py_ssize_t lo = before, hi = n; /* bisect_left(cumulative, target, before) */
-        while (lo < hi) {
-            const Py_ssize_t mid = (lo + hi) / 2;
-            if (cumulative[mid] < target)
-                lo = mid + 1;
-            else
-                hi = mid;
-        }
         last[k] = now;
-        if (lo >= n) { /* not within the phase: the next one goes on with what is left */
-            left[k] = target - cumulative[n - 1];
-            due[k] = end;
-            continue;
-        }
-        left[k] = NAN;
-        const Py_ssize_t below = lo >= 1 ? lo - 1 : n - 1; /* (Python's index -1: the last) */
-        const double w0 = cumulative[below], w1 = cumulative[lo], a = phase_times[below];
-        const double when = a + (w1 > w0 ? (target - w0) / (w1 - w0) : 0.0) * (phase_times[lo] - a);
-        due[k] = when > now ? when : now;
+        due_of(self, k, now, j, budget, 1);
     }
     return slow;
 fail:
