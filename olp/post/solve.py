@@ -402,25 +402,30 @@ def _solve_chained(items, cart, solved, found, codes, chained, start, solve_rows
     solver that takes the points one by one anyway, where every round costs a whole walk) the
     program is walked from its first target at once.
     """
-    row = {id(t): r for r, t in enumerate(cart)}
-    order = [row.get(id(t)) for t in items]  # None: a joint target (known joints)
-    joints = [t.joints_sim for t in items]
-    rows = np.array([r for r in order if r is not None and chained[r]], dtype=int)
-    if not len(rows):
-        return
     # The joints each position in `items` leaves (a found Cartesian solution, a joint target's
     # joints), the last row standing for `start`; each chained row takes the nearest one before it.
-    dof = len(start)
-    at_cart = np.array([p for p, r in enumerate(order) if r is not None], dtype=int)
-    cart_rows = np.array([r for r in order if r is not None], dtype=int)
-    left = np.zeros((len(items) + 1, dof))
+    left = np.zeros((len(items) + 1, len(start)))
     has = np.zeros(len(items), bool)
-    for p, (r, q) in enumerate(zip(order, joints)):
-        if r is None and q is not None:
-            left[p], has[p] = q, True
+    if len(cart) == len(items):  # every target Cartesian: cart is items, row r at position r
+        order, joints = range(len(items)), [None] * len(items)
+        rows = np.flatnonzero(chained)
+        at_cart = cart_rows = np.arange(len(items))
+        before = rows - 1  # the position just before each chained row
+    else:
+        row = {id(t): r for r, t in enumerate(cart)}
+        order = [row.get(id(t)) for t in items]  # None: a joint target (known joints)
+        joints = [t.joints_sim for t in items]
+        rows = np.array([r for r in order if r is not None and chained[r]], dtype=int)
+        at_cart = np.array([p for p, r in enumerate(order) if r is not None], dtype=int)
+        cart_rows = np.array([r for r in order if r is not None], dtype=int)
+        for p, (r, q) in enumerate(zip(order, joints)):
+            if r is None and q is not None:
+                left[p], has[p] = q, True
+        position = {r: p for p, r in enumerate(order) if r is not None}
+        before = np.array([position[r] for r in rows], dtype=int) - 1
+    if not len(rows):
+        return
     left[-1] = start
-    position = {r: p for p, r in enumerate(order) if r is not None}
-    before = np.array([position[r] for r in rows]) - 1  # the position just before each chained row
     steps = np.arange(len(items))
 
     def predecessors() -> np.ndarray:
@@ -506,12 +511,17 @@ def _solve_written(program, at: _Mechanisms, solver, codec, cart, positions, qua
     texts, numbers = fixed_rows_read(values, codec.decimals, codec.min_decimals)  # as written, as read back
     written = codec.decode(numbers)
     flange = at.flanges(cart, written)
-    sim = np.array([t.joints_sim is not None for t in cart])
+    home = solver.robot.home
+    known, seeds, wanted = [], [], []  # per point: simulated, the seed, the wanted code
     for t in cart:
-        if t.joints_sim is not None and t.code is None:  # a joint target on a path move
-            t.code = branch_code(solver.robot.branch(t.joints_sim))
-    seeds = np.array([t.joints_sim if ok else solver.robot.home for t, ok in zip(cart, sim)], dtype=float)
-    wanted = np.array([t.code if ok else ANY for t, ok in zip(cart, sim)])
+        q = t.joints_sim
+        if q is None:
+            known.append(False), seeds.append(home), wanted.append(ANY)
+            continue
+        if t.code is None:  # a joint target on a path move
+            t.code = branch_code(solver.robot.branch(q))
+        known.append(True), seeds.append(q), wanted.append(t.code)
+    sim, seeds, wanted = np.array(known, dtype=bool), np.array(seeds, dtype=float), np.array(wanted)
     q, found, codes = solver.solve(flange, seeds, Constraints(wanted))
     good = sim & found
     flags = iter(solver.flags_batch(q[good], codes[good]))

@@ -76,8 +76,9 @@ class UrWriter:
         self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
         self._heads: dict[tuple, list[str]] = {}  # a path move's (acceleration, speed) -> its a= and v=
         self._end_room = {i: room[-1] for i, room in self.blend_room.items() if -1 in room}  # at moves' ends
-        simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == self.robot.dof]
-        rows = np.array([t.joints_sim for t in simulated]).reshape(len(simulated), self.robot.dof)
+        dof = self.robot.dof
+        simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == dof]
+        rows = np.array([t.joints_sim for t in simulated]).reshape(len(simulated), dof)
         # (instruction, slot) -> the simulated joints as written, all formatted at once
         self._joints_text = {(t.index, t.slot): text for t, text in zip(simulated, data.joints_rows(rows, self.qdec))}
         self.i = None
