@@ -519,7 +519,173 @@ fail:
     return NULL;
 }
 
+/* an int64 or float64 vector argument: its buffer (release it), or -1 with TypeError */
+static int vector(PyObject *obj, Py_buffer *view, int integer, const char *name)
+{
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        PyErr_Clear();
+        PyErr_Format(PyExc_TypeError, "%s must be a C-contiguous %s array", name, integer ? "int64" : "float64");
+        return -1;
+    }
+    const char *format = view->format;
+    const int wanted = integer ? format && (!strcmp(format, "l") || !strcmp(format, "q")) && view->itemsize == 8
+                               : format && !strcmp(format, "d");
+    if (!wanted) {
+        PyBuffer_Release(view);
+        PyErr_Format(PyExc_TypeError, "%s must be a C-contiguous %s array", name, integer ? "int64" : "float64");
+        return -1;
+    }
+    return 0;
+}
+
+/* settle(ks, gaps, now, j, batch): _update_many of many pairs ks (their box gaps known) at the state
+ * `now`, as step does a few: the clear ones their boxes show clear last measured now and due again
+ * (_dues), or, `batch` of them or more, given back for _due_many; the others measured, the clear
+ * and still clear due again. -> ([(pair, distance, point), ...] to settle, the clear ones' pairs or
+ * None, their budgets or None), or None if the state is not between two of the phase's samples. */
+static PyObject *phase_settle(PhaseObject *self, PyObject *args)
+{
+    PyObject *ks_obj, *gaps_obj;
+    double now;
+    Py_ssize_t j, batch;
+    if (!PyArg_ParseTuple(args, "OOdnn", &ks_obj, &gaps_obj, &now, &j, &batch))
+        return NULL;
+    if (j < self->i0 + 1 || j > self->i1)
+        Py_RETURN_NONE;
+    Py_buffer kv, gv;
+    if (vector(ks_obj, &kv, 1, "ks") < 0)
+        return NULL;
+    if (vector(gaps_obj, &gv, 0, "gaps") < 0) {
+        PyBuffer_Release(&kv);
+        return NULL;
+    }
+    const Py_ssize_t m = kv.len / 8;
+    const int64_t *ks = kv.buf;
+    const double *gaps = gv.buf;
+    PyObject *slow = NULL, *out = NULL;
+    Py_ssize_t *fast = NULL;
+    double *budgets = NULL;
+    int ok = gv.len / 8 == m;
+    for (Py_ssize_t i = 0; ok && i < m; i++)
+        ok = ks[i] >= 0 && ks[i] < self->pairs;
+    if (!ok) {
+        PyErr_SetString(PyExc_ValueError, "settle: ks and gaps of different lengths, or a pair out of range");
+        goto done;
+    }
+    fast = PyMem_Calloc(m + 1, sizeof(Py_ssize_t));
+    budgets = PyMem_Calloc(m + 1, sizeof(double));
+    slow = PyList_New(0);
+    if (!fast || !budgets || !slow) {
+        if (!PyErr_Occurred())
+            PyErr_NoMemory();
+        goto done;
+    }
+    double *last = F64(self, B_LAST);
+    const double *reach = F64(self, B_REACH), *margin = F64(self, B_MARGIN), *contact = F64(self, B_CONTACT);
+    const int64_t *status = I64(self, B_STATUS);
+    Py_ssize_t nf = 0;
+    for (Py_ssize_t i = 0; i < m; i++) {
+        const Py_ssize_t k = ks[i];
+        const double gap = gaps[i];
+        if (status[k] == CLEAR && gap >= reach[k] && gap >= margin[k]) {
+            double budget = gap - margin[k];
+            if (self->min_motion > budget)
+                budget = self->min_motion;
+            fast[nf] = k;
+            budgets[nf++] = budget;
+            continue;
+        }
+        double distance;
+        PyObject *point;
+        if (measure(self, k, gap, &distance, &point) < 0)
+            goto done;
+        if (status[k] == CLEAR && !(distance < contact[k]) && !(distance < margin[k])) {
+            Py_XDECREF(point);
+            last[k] = now;
+            double budget = distance - margin[k];
+            if (self->min_motion > budget)
+                budget = self->min_motion;
+            due_of(self, k, now, j, budget, 0);
+            continue;
+        }
+        PyObject *item = Py_BuildValue("(ndO)", k, distance, point ? point : Py_None);
+        Py_XDECREF(point);
+        if (!item || PyList_Append(slow, item) < 0) {
+            Py_XDECREF(item);
+            goto done;
+        }
+        Py_DECREF(item);
+    }
+    if (nf >= batch) { /* many: numpy's search (_due_many) */
+        PyObject *pairs = PyList_New(nf), *left = PyList_New(nf);
+        for (Py_ssize_t i = 0; pairs && left && i < nf; i++) {
+            PyObject *a = PyLong_FromSsize_t(fast[i]), *b = PyFloat_FromDouble(budgets[i]);
+            if (!a || !b) {
+                Py_XDECREF(a);
+                Py_XDECREF(b);
+                Py_CLEAR(pairs);
+                break;
+            }
+            PyList_SET_ITEM(pairs, i, a);
+            PyList_SET_ITEM(left, i, b);
+        }
+        if (pairs && left)
+            out = PyTuple_Pack(3, slow, pairs, left);
+        Py_XDECREF(pairs);
+        Py_XDECREF(left);
+        goto done;
+    }
+    for (Py_ssize_t i = 0; i < nf; i++) {
+        last[fast[i]] = now;
+        due_of(self, fast[i], now, j, budgets[i], 1);
+    }
+    out = PyTuple_Pack(3, slow, Py_None, Py_None);
+done:
+    Py_XDECREF(slow);
+    PyMem_Free(fast);
+    PyMem_Free(budgets);
+    PyBuffer_Release(&kv);
+    PyBuffer_Release(&gv);
+    return out;
+}
+
+/* dues(ks, budgets, now, j): _dues of pairs ks (a list) with budgets (a list, m) from the state
+ * `now`: their due times and what is left past the phase written; None if the state is not
+ * between two of the phase's samples (nothing written) */
+static PyObject *phase_dues(PhaseObject *self, PyObject *args)
+{
+    PyObject *ks, *budgets;
+    double now;
+    Py_ssize_t j;
+    if (!PyArg_ParseTuple(args, "O!O!dn", &PyList_Type, &ks, &PyList_Type, &budgets, &now, &j))
+        return NULL;
+    if (j < self->i0 + 1 || j > self->i1)
+        Py_RETURN_NONE;
+    const Py_ssize_t m = PyList_GET_SIZE(ks);
+    if (PyList_GET_SIZE(budgets) != m) {
+        PyErr_SetString(PyExc_ValueError, "dues: ks and budgets of different lengths");
+        return NULL;
+    }
+    for (Py_ssize_t pass = 0; pass < 2; pass++) /* all read and checked first: nothing written on an error */
+        for (Py_ssize_t i = 0; i < m; i++) {
+            const Py_ssize_t k = PyLong_AsSsize_t(PyList_GET_ITEM(ks, i));
+            const double budget = PyFloat_AsDouble(PyList_GET_ITEM(budgets, i));
+            if (PyErr_Occurred())
+                return NULL;
+            if (k < 0 || k >= self->pairs) {
+                PyErr_SetString(PyExc_ValueError, "dues: a pair out of range");
+                return NULL;
+            }
+            if (pass)
+                due_of(self, k, now, j, budget, 1);
+        }
+    Py_RETURN_TRUE;
+}
+
 static PyMethodDef phase_methods[] = {
+    {"settle", (PyCFunction)phase_settle, METH_VARARGS,
+     "settle(ks, gaps, now, j, batch) -> (to settle, clear pairs for _due_many or None, their budgets or None)"},
+    {"dues", (PyCFunction)phase_dues, METH_VARARGS, "dues(ks, budgets, now, j) -> True, or None (nothing done)"},
     {"step", (PyCFunction)phase_step, METH_VARARGS,
      "step(now, j, position, quaternion) -> [(pair, distance, point), ...] to settle, or None (the Python code's state)"},
     {NULL, NULL, 0, NULL},

@@ -148,7 +148,8 @@ class _Sweeper:
         self._carried: dict = {}  # pair -> its state at the end of the last phase
         self.episodes: list[Episode] = []
         self.states = self.queries = 0
-        self._tally = np.zeros(1, dtype=np.int64)  # distance queries of the compiled steps (`_kernel_step`)
+        self._tally = np.zeros(1, dtype=np.int64)  # distance queries of the compiled steps (`_kernel_phase`)
+        self.kernel = None  # those of the phase being swept
 
     @property
     def frames(self):
@@ -214,6 +215,7 @@ class _Sweeper:
             self.progress(phase.t0)
         fresh = []
         self.left = np.full(n, np.nan)  # budget (m) left at the phase's last sample, if due later
+        self.kernel = self._kernel_phase() if n else None  # the compiled steps of this phase, if built
         kept, states = [], []
         for k, key in enumerate(keys):  # a pair that goes on unchanged keeps its state
             state = self._carried.pop(key, None)
@@ -229,12 +231,13 @@ class _Sweeper:
                 self.open[k] = episode
             later = [(k, budget) for k, budget in zip(kept, left) if budget == budget]
             if later:  # due after the last phase: the budget left from here on
-                ks = [k for k, _ in later]
-                self.due[ks] = self._dues(ks, phase.t0, [budget for _, budget in later])
+                ks, budgets = [k for k, _ in later], [budget for _, budget in later]
+                if self.kernel is None or self.kernel.dues(ks, budgets, phase.t0, self._index) is None:
+                    self.due[ks] = self._dues(ks, phase.t0, budgets)
         self._update_many(np.array(fresh, dtype=int), phase.t0, True)
         now = phase.t0
         least = np.minimum.reduce  # (the ufunc itself: no wrapper per state)
-        step = self._kernel_step() if n else None
+        step = None if self.kernel is None else self.kernel.step
         while n:
             nxt = float(least(self.due))
             if nxt >= phase.t1:
@@ -272,11 +275,13 @@ class _Sweeper:
         self._carried = {key: (due[k], last[k], status[k], self.open[k], reach[k], left[k])
                          for k, key in enumerate(keys)}
 
-    def _kernel_step(self):
-        """The compiled `_update_few` of the states of this phase (`olp.sim.native`): its `step(now,
-        j, position, quaternion)` does the pairs due at the state (at most FEW; None: more, or the
-        Python code's case) whose boxes say enough and gives the others with their gaps. None
-        without the kernel."""
+    def _kernel_phase(self):
+        """The compiled bookkeeping of this phase (`olp.sim.native`'s `Phase`), None without the
+        kernel: `step(now, j, position, quaternion)` does a state's `_update_many` of the few pairs
+        due (at most FEW), `settle(ks, gaps, now, j, BATCH)` that of many whose box gaps numpy
+        found, `dues(ks, budgets, now, j)` is `_dues`; the pairs measured that come near or into
+        contact, or were near or in contact, are given back for `_settle`. Each says None where the
+        Python code is to do the work (more than FEW due; a state not between the phase's samples)."""
         kernel = native.kernel
         if kernel is None:
             return None
@@ -293,7 +298,7 @@ class _Sweeper:
                   self.row, self.t_array, *kept[1:], self._tally)
         return kernel.Phase(arrays, link_args, world.p.getAABB, world.p.getClosestPoints,
                             {"physicsClientId": world.client}, self.i0, self.i1, EARLY, self.o.min_motion, FEW,
-                            MARGIN).step
+                            MARGIN)
 
     def _setup(self, pairs: list[Pair], rest: list[bool]) -> tuple:
         """What the phase's pairs need from the path and the options (`_phase` unpacks it)."""
@@ -363,6 +368,16 @@ class _Sweeper:
             self._update_few(ks.tolist(), time, first)
             return
         gaps = self.boxes.gaps_of(ks)
+        settled = None if self.kernel is None else self.kernel.settle(ks, gaps, time, self._index, BATCH)
+        if settled is not None:  # compiled: what follows, the pairs that need _settle given back
+            slow, fast, budgets = settled
+            for k, distance, point in slow:
+                self._settle(k, time, first, distance, point)
+            if fast is not None:  # many clear: numpy's search
+                fast = np.array(fast, dtype=int)
+                self.last[fast] = time
+                self.due[fast] = self._due_many(fast, time, np.array(budgets))
+            return
         fast = (self.status[ks] == CLEAR) & (gaps >= self.reach[ks]) & (gaps >= self.margin_array[ks])
         for k, gap in zip(ks[~fast].tolist(), gaps[~fast].tolist()):
             self._update(k, time, first, gap)

@@ -136,6 +136,14 @@ def test_arrays_the_kernel_does_not_take_are_refused():
     tally = np.zeros(1, dtype=np.int64)
     # well formed: the pair is due, measured (no rows within its reach), clear: nothing left to settle
     assert phase(arrays(tally=tally)).step(0.5, 1, (0, 0, 0), (0, 0, 0, 1)) == [] and tally[0] == 1
+    made = phase(arrays())
+    with pytest.raises(ValueError, match="ks and gaps of different lengths"):
+        made.settle(np.zeros(1, dtype=np.int64), np.zeros(2), 0.5, 1, 40)
+    with pytest.raises(TypeError, match="ks must be a C-contiguous int64"):
+        made.settle(np.zeros(1), np.zeros(1), 0.5, 1, 40)
+    with pytest.raises(ValueError, match="a pair out of range"):
+        made.dues([0, 1], [0.1, 0.1], 0.5, 1)
+    assert made.dues([0], [0.1], 0.5, 5) is None  # not within the phase's samples: nothing done
     with pytest.raises(TypeError, match="status must be a C-contiguous int64"):
         phase(arrays(status=np.zeros(1)))
     with pytest.raises(TypeError, match="due must be a C-contiguous writable float64"):
