@@ -17,7 +17,7 @@ from typing import Callable
 
 from olp.cell.model import FLANGE, WORLD
 from olp.post.api import Issue
-from olp.program.instructions import Gripper, targets_of
+from olp.program.instructions import Gripper, Lin, targets_of
 from olp.program.targets import CartesianTarget, JointTarget
 from olp.program.validate import label
 
@@ -118,6 +118,8 @@ class CheckContext:
     def path_targets(self, ins, i, point_type: str, frame_rule: str) -> None:
         """A path move's points: joint targets are written as the Cartesian `point_type` the robot
         reaches there, and all points in the frame of the last one (`frame_rule` says how)."""
+        if type(ins) is Lin and not isinstance(self.program.resolve(ins.target), JointTarget):
+            return  # a LIN to a point: nothing to say (without keeping its targets)
         targets = self.targets(i)
         if len(targets) == 1 and not isinstance(targets[0], JointTarget):  # a LIN to a point: nothing to say
             return

@@ -74,7 +74,7 @@ class UrWriter:
         self.blend_room = _blend_room(program, cell, solution)
         self._placed_at_origin = self.base == self.base.identity()
         self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
-        self._heads: dict[tuple, list[str]] = {}  # a path move's (acceleration, speed) -> its a= and v=
+        self._heads: dict[tuple, list[str]] = {}  # a move's (kind, acceleration, speed) -> its a= and v=
         self._end_room = {i: room[-1] for i, room in self.blend_room.items() if -1 in room}  # at moves' ends
         dof = self.robot.dof
         simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == dof]
@@ -141,13 +141,16 @@ class UrWriter:
     @emit.register
     def _(self, ins: Ptp, i: int) -> None:
         item = self.solution.at(i, 0)
-        self._set_tool(ins.tool)
-        args = []
-        if ins.acceleration is not None:
-            args.append(f"a={data.num(ins.acceleration * self.full_acc)}")
-        args.append(f"v={data.num(ins.speed * self.full_speed)}")
+        if ins.tool != self.tcp:
+            self._set_tool(ins.tool)
+        key = ("ptp", ins.acceleration, ins.speed)  # (equal values, equal text: made once)
+        head = self._heads.get(key)
+        if head is None:
+            head = self._heads[key] = ([] if ins.acceleration is None else
+                                       [f"a={data.num(ins.acceleration * self.full_acc)}"]) \
+                + [f"v={data.num(ins.speed * self.full_speed)}"]
         zone = ins.zone if ins.zone_fraction is None else ins.zone_fraction * float(self.settings["ptp_zone_full"])
-        args += self._blend(i, zone)
+        args = head + self._blend(i, zone)
         target, note = self._joint_target(item)
         self.add("movej", note, target=target, args=", ".join(args))
 
@@ -218,7 +221,7 @@ class UrWriter:
     # -- motion arguments -------------------------------------------------------------------
 
     def _path_args(self, ins, i: int, zone, slot: int = -1, check: bool = True) -> list[str]:
-        key = (ins.acceleration, ins.speed)  # (equal values, equal text: made once)
+        key = ("path", ins.acceleration, ins.speed)  # (equal values, equal text: made once)
         head = self._heads.get(key)
         if head is None:
             head = self._heads[key] = ([] if ins.acceleration is None else [f"a={data.num(ins.acceleration)}"]) \
