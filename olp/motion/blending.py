@@ -19,6 +19,7 @@ overlap, with a warning.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,6 +67,15 @@ class Piece:
 def smoothstep(s):
     s = np.asarray(s, dtype=float)
     return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+@functools.lru_cache(maxsize=64)
+def _fade(m: int) -> tuple[np.ndarray, np.ndarray]:
+    """m blend parameters sigma evenly over [0, 1] and their weights w = smoothstep(sigma) (read-only)."""
+    sigma = np.linspace(0.0, 1.0, m)
+    w = smoothstep(sigma)
+    sigma.flags.writeable = w.flags.writeable = False
+    return sigma, w
 
 
 def _zone_of(instruction) -> tuple[float | None, float | None]:
@@ -151,6 +161,7 @@ def _warn(warnings, move: MovePath, kind: str, message: str, **details) -> None:
     warnings.append(Issue("warning", kind, message, move.index, source=source, details=details))
 
 
+@functools.lru_cache(maxsize=256)
 def merged_limits(a: MoveLimits, b: MoveLimits) -> MoveLimits:
     return MoveLimits(*(min(x, y) for x, y in zip(
         (a.tcp_speed, a.tcp_acceleration, a.orientation_speed, a.joint_velocity, a.joint_acceleration),
@@ -185,10 +196,9 @@ def _blend_piece(robot, a: MovePath, b: MovePath, c: Corner, options) -> Piece:
     span_a = (1.0 - c.u_a) * (a.tcp.shape[0] - 1)
     span_b = c.u_b * (b.tcp.shape[0] - 1)
     tangents = (a.tangent_at(c.u_a, robot), b.tangent_at(c.u_b, robot))  # w' = 0: leaves and joins tangentially
-    turn = np.degrees(np.arccos(np.clip(tangents[0] @ tangents[1], -1.0, 1.0)))
+    turn = np.degrees(np.arccos(min(max(float(tangents[0] @ tangents[1]), -1.0), 1.0)))
     m = int(max(16, 2 * np.ceil(span_a + span_b) + 1, np.ceil(turn) + 1))  # a sample per degree of turn
-    sigma = np.linspace(0.0, 1.0, m)
-    w = smoothstep(sigma)
+    sigma, w = _fade(m)
     ua, ub = c.u_a + sigma * (1.0 - c.u_a), sigma * c.u_b
     limits = merged_limits(a.limits, b.limits)
     cartesian = a.kind == "cartesian" or b.kind == "cartesian"

@@ -176,7 +176,8 @@ class ChainPath:
 
     def _rates_of(self, q, d1) -> tuple[np.ndarray, np.ndarray]:
         _, jac = tcp_jacobian(self.chain, q, self.tool)
-        return (row_norms(np.einsum("nij,nj->ni", jac[:, :3], d1)), row_norms(np.einsum("nij,nj->ni", jac[:, 3:], d1)))
+        twist = np.einsum("nij,nj->ni", jac, d1)  # (the rows' sums as over either half alone)
+        return row_norms(twist[:, :3]), row_norms(twist[:, 3:])
 
     def checks(self, grid) -> Checks:
         return Checks(self, grid)
@@ -204,7 +205,7 @@ def gradient(f: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 def _sorted_unique(values: np.ndarray) -> np.ndarray:
     """np.unique of a 1-D float array (no NaNs)."""
-    values = np.sort(values)
+    values = np.sort(values, kind="stable")  # (quick on the few sorted runs it is made of)
     return values[np.concatenate([[True], values[1:] != values[:-1]])]
 
 
