@@ -338,17 +338,19 @@ def _solve_simulated(program, robot, solver, items, cart, flange, trajectory, is
     seeded = np.zeros(n, bool)
     wanted = np.full(n, ANY)
     planned = _trajectory_seeds(trajectory, program, robot.dof) if trajectory is not None else {}
+    known = np.zeros(n, bool)
     for r, t in enumerate(cart):
         if t.joints_sim is not None:
+            known[r] = True
             continue
-        if t.target.joints_hint is not None:
-            seeds[r], seeded[r] = t.target.joints_hint, True
-        elif (t.index, t.slot) in planned:
+        target = t.target
+        if target.joints_hint is not None:
+            seeds[r], seeded[r] = target.joints_hint, True
+        elif planned and (t.index, t.slot) in planned:
             seeds[r], wanted[r] = planned[(t.index, t.slot)]
             seeded[r] = True
-        elif isinstance(t.target, CartesianTarget) and t.target.branch:
-            wanted[r] = branch_code(t.target.branch)
-    known = np.array([t.joints_sim is not None for t in cart])
+        elif isinstance(target, CartesianTarget) and target.branch:
+            wanted[r] = branch_code(target.branch)
     if solver.batched:
         cands = solver.candidates(flange, np.where(seeded, seeds[:, solver.hint_axis], 0.0))
 
