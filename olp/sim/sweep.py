@@ -20,6 +20,11 @@ the steps small all along a seam. Against every other body the whole tool counts
 What the path alone gives (its moving frames, the motion bounds along it, each phase's setup) and
 each contact's deepest moment are kept on the World (`World.memo`), under keys that hold
 everything they depend on: a check of the same path again reads them instead of working them out.
+
+The bookkeeping of each state (which pairs are due, their box gaps, the distance queries, the due
+times of pairs that stay clear) is compiled where the kernel is built (`olp.sim.native`,
+olp/sim/_sweepkernel.c: `_kernel_phase`), with the same numbers; pairs coming near or into contact,
+and those near or in contact, are settled here (`_settle`). The Python code is the reference.
 """
 
 from __future__ import annotations
