@@ -138,6 +138,7 @@ def test_the_wheel_installs_headless_into_a_fresh_environment(tmp_path):
         assert shipped in names, shipped
     assert [n for n in names if n.startswith("olp/robot/_ikkernel.")], "the compiled IK kernel is not in the wheel"
     assert [n for n in names if n.startswith("olp/motion/_toppkernel.")], "the compiled topp kernel is not in the wheel"
+    assert [n for n in names if n.startswith("olp/sim/_sweepkernel.")], "the compiled sweep kernel is not in the wheel"
     requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
     assert "Name: olp-robotics" in meta
     dists = _closure(requires)
