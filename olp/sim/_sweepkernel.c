@@ -447,6 +447,31 @@ static void due_of(PhaseObject *self, Py_ssize_t k, double now, Py_ssize_t j, do
     F64(self, B_DUE)[k] = when > now ? when : now;
 }
 
+/* pair k measured at the state `now` (its box gap known): clear before and still clear, due again
+ * here (_update's usual case); else (k, distance, point) appended to `slow` for _settle */
+static int measured(PhaseObject *self, Py_ssize_t k, double gap, double now, Py_ssize_t j, PyObject *slow)
+{
+    double distance;
+    PyObject *point;
+    if (measure(self, k, gap, &distance, &point) < 0)
+        return -1;
+    const double margin = F64(self, B_MARGIN)[k];
+    if (I64(self, B_STATUS)[k] == CLEAR && !(distance < F64(self, B_CONTACT)[k]) && !(distance < margin)) {
+        Py_XDECREF(point);
+        F64(self, B_LAST)[k] = now;
+        double budget = distance - margin;
+        if (self->min_motion > budget)
+            budget = self->min_motion;
+        due_of(self, k, now, j, budget, 0);
+        return 0;
+    }
+    PyObject *item = Py_BuildValue("(ndO)", k, distance, point ? point : Py_None);
+    Py_XDECREF(point);
+    const int appended = item ? PyList_Append(slow, item) : -1;
+    Py_XDECREF(item);
+    return appended;
+}
+
 /* step(now, j, position, quaternion): the state at `now` (path samples j - 1, j around it) */
 static PyObject *phase_step(PhaseObject *self, PyObject *args)
 {
@@ -479,32 +504,14 @@ static PyObject *phase_step(PhaseObject *self, PyObject *args)
     for (Py_ssize_t i = 0; i < count; i++)
         if (pair_gap(self, self->ks[i], position, quaternion, rotation, &rotated, &self->gaps[i]) < 0)
             goto fail;
-    const double *reach = F64(self, B_REACH), *margin = F64(self, B_MARGIN), *contact = F64(self, B_CONTACT);
+    const double *reach = F64(self, B_REACH), *margin = F64(self, B_MARGIN);
     const int64_t *status = I64(self, B_STATUS);
     for (Py_ssize_t i = 0; i < count; i++) {
         const Py_ssize_t k = self->ks[i];
         const double gap = self->gaps[i];
         if (!(status[k] == CLEAR && gap >= reach[k] && gap >= margin[k])) {
-            double distance;
-            PyObject *point;
-            if (measure(self, k, gap, &distance, &point) < 0)
+            if (measured(self, k, gap, now, j, slow) < 0)
                 goto fail;
-            if (status[k] == CLEAR && !(distance < contact[k]) && !(distance < margin[k])) {
-                Py_XDECREF(point); /* clear and still clear: _update's usual case */
-                last[k] = now;
-                double budget = distance - margin[k];
-                if (self->min_motion > budget)
-                    budget = self->min_motion;
-                due_of(self, k, now, j, budget, 0);
-                continue;
-            }
-            PyObject *item = Py_BuildValue("(ndO)", k, distance, point ? point : Py_None);
-            Py_XDECREF(point);
-            if (!item || PyList_Append(slow, item) < 0) {
-                Py_XDECREF(item);
-                goto fail;
-            }
-            Py_DECREF(item);
             continue;
         }
         double budget = gap - margin[k];
@@ -581,7 +588,7 @@ static PyObject *phase_settle(PhaseObject *self, PyObject *args)
         goto done;
     }
     double *last = F64(self, B_LAST);
-    const double *reach = F64(self, B_REACH), *margin = F64(self, B_MARGIN), *contact = F64(self, B_CONTACT);
+    const double *reach = F64(self, B_REACH), *margin = F64(self, B_MARGIN);
     const int64_t *status = I64(self, B_STATUS);
     Py_ssize_t nf = 0;
     for (Py_ssize_t i = 0; i < m; i++) {
@@ -595,26 +602,8 @@ static PyObject *phase_settle(PhaseObject *self, PyObject *args)
             budgets[nf++] = budget;
             continue;
         }
-        double distance;
-        PyObject *point;
-        if (measure(self, k, gap, &distance, &point) < 0)
+        if (measured(self, k, gap, now, j, slow) < 0)
             goto done;
-        if (status[k] == CLEAR && !(distance < contact[k]) && !(distance < margin[k])) {
-            Py_XDECREF(point);
-            last[k] = now;
-            double budget = distance - margin[k];
-            if (self->min_motion > budget)
-                budget = self->min_motion;
-            due_of(self, k, now, j, budget, 0);
-            continue;
-        }
-        PyObject *item = Py_BuildValue("(ndO)", k, distance, point ? point : Py_None);
-        Py_XDECREF(point);
-        if (!item || PyList_Append(slow, item) < 0) {
-            Py_XDECREF(item);
-            goto done;
-        }
-        Py_DECREF(item);
     }
     if (nf >= batch) { /* many: numpy's search (_due_many) */
         PyObject *pairs = PyList_New(nf), *left = PyList_New(nf);
