@@ -23,7 +23,8 @@ contact's deepest moment); and "new path", the best of --repeat checks in the sa
 path it has not seen (the program's samples moved by 1e-12 rad, a new amount each time), as the
 GUI re-checking an edited program sees it. The goal is judged on the warm figure, the cold goal on
 the first one. The figures are CPU times of this process: on a shared
-machine run the script twice and take the better run.
+machine run the script twice and take the better run. The sweep's state steps run compiled where
+olp/sim/_sweepkernel.c is built; OLP_PURE_PYTHON=1 measures the Python code (the same answers).
 
     .venv/bin/python bench/check.py [--repeat N]
 """
