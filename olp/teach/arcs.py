@@ -4,6 +4,13 @@ fitted within the tolerance), the rest as SPLINE, each checked against the point
 A tessellated circle (a pipe's rim, a round cut-out) has its vertices on the circle and its
 chords inside it; it is recognised as an arc when the vertices lie within the tolerance of one
 circle, and the CIRC then follows the true round edge.
+
+Every move returned keeps every point it covers (from the point it starts at to the one it
+ends at) within the tolerance of the path the planner makes of it, measured as the lead-through
+simplifier measures (`olp.teach.tolerance`: LIN and CIRC in closed form, SPLINE on its planner
+curve): a LIN that does not hold is split at its worst point, a CIRC gets another auxiliary
+point or is split in two, a SPLINE gets the points it misses as nodes. A SPLINE also stays
+within the tolerance of the points' polyline (it may not swing out between them).
 """
 
 from __future__ import annotations
@@ -14,9 +21,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from olp.geometry import CollinearPointsError, circle_through_points
+from olp.motion.circ import MIN_RADIUS
 from olp.motion.curves import CubicCurve
 from olp.teach.edges import segment_distances
 from olp.teach.polyline import resample_indices
+from olp.teach.tolerance import arc_deviations, circle_of, line_deviations, spline_deviations, spline_path
 
 MOTIONS = ("auto", "lin", "spline")
 MAX_SWEEP = math.radians(120.0)  # per CIRC: slerp turns the tool with the arc well below 180 deg
@@ -24,6 +33,8 @@ MIN_ARC_POINTS = 5  # fewer points give no evidence of a circle
 MIN_ARC_SWEEP = math.radians(10.0)
 WEAK_LINE_CHORDS = 3
 WEAK_ARC_SWEEP = math.radians(30.0)
+VIAS = (0.5, 0.375, 0.625, 0.25, 0.75)  # a CIRC's auxiliary point: this far along (arc length), tried in turn
+SPLINE_ROUNDS = 8  # a SPLINE's nodes refined this often (the points it misses added) before all become nodes
 
 
 @dataclass(frozen=True)
@@ -53,35 +64,165 @@ class FitSettings:
 
 def fit_moves(points: np.ndarray, rotations: np.ndarray, closed: bool, settings: FitSettings) -> list[MoveSpec]:
     """Moves from points[0] through the run (points (N, 3), tool rotations (N, 3, 3))."""
-    points = np.asarray(points, dtype=float)
-    z = np.asarray(rotations)[:, :, 2]
-    if settings.motion == "lin":
-        return [MoveSpec("LIN", (int(k),)) for k in _keep(points, z, 0, len(points) - 1, settings)[1:]]
-    if settings.motion == "spline":
-        return _spline_or_lines(points, rotations, 0, len(points) - 1, settings)
-    if closed and settings.circles:
-        whole = _whole_circle(points, settings)
-        if whole is not None:
-            return _arc_moves(points, rotations, whole, settings)
-    moves: list[MoveSpec] = []
-    pieces = _segment(points, settings)
-    k = 0
-    while k < len(pieces):
-        kind, i, j = pieces[k]
-        last = k
-        while settings.splines and last + 1 < len(pieces) and _weak(points, pieces[last]) and \
-                _weak(points, pieces[last + 1]):
-            last += 1
-        if last > k:  # short chords and slight arcs in a row: a free curve
-            moves += _spline_or_lines(points, rotations, i, pieces[last][2], settings)
-            k = last + 1
-            continue
-        if kind == "arc":
-            moves += _arc_moves(points, rotations, (i, j), settings)
-        else:
-            moves += [MoveSpec("LIN", (int(t),)) for t in _keep(points, z, i, j, settings)[1:]]
-        k += 1
-    return moves
+    return _Fitter(points, rotations, settings).moves(closed)
+
+
+class _Fitter:
+    """One run's points, tool rotations and poses, and the moves over them (each checked)."""
+
+    def __init__(self, points, rotations, settings: FitSettings) -> None:
+        self.points = np.asarray(points, dtype=float)
+        self.rotations = np.asarray(rotations, dtype=float)
+        self.z = self.rotations[:, :, 2]
+        self.poses = np.broadcast_to(np.eye(4), (len(self.points), 4, 4)).copy()
+        self.poses[:, :3, :3], self.poses[:, :3, 3] = self.rotations, self.points
+        self.settings = settings
+        self.tol = settings.tolerance
+
+    def moves(self, closed: bool) -> list[MoveSpec]:
+        points, settings = self.points, self.settings
+        last_point = len(points) - 1
+        if settings.motion == "lin":
+            return self.lines(0, last_point)
+        if settings.motion == "spline":
+            return self.spline_or_lines(0, last_point)
+        if closed and settings.circles:
+            whole = _whole_circle(points, settings)
+            if whole is not None:
+                return self.arc_moves(whole)
+        moves: list[MoveSpec] = []
+        pieces = _segment(points, settings)
+        k = 0
+        while k < len(pieces):
+            kind, i, j = pieces[k]
+            last = k
+            while settings.splines and last + 1 < len(pieces) and _weak(points, pieces[last]) and \
+                    _weak(points, pieces[last + 1]):
+                last += 1
+            if last > k:  # short chords and slight arcs in a row: a free curve
+                moves += self.spline_or_lines(i, pieces[last][2])
+                k = last + 1
+                continue
+            moves += self.arc_moves((i, j)) if kind == "arc" else self.lines(i, j)
+            k += 1
+        return moves
+
+    # -- LIN ----------------------------------------------------------------------------------
+
+    def lines(self, i: int, j: int) -> list[MoveSpec]:
+        """LINs from i to j: through the points `_keep` stops at, each chord that misses a point
+        it covers split at its worst one."""
+        kept = _keep(self.points, self.z, i, j, self.settings)
+        moves: list[MoveSpec] = []
+        for a, b in zip(kept[:-1], kept[1:]):
+            moves += self._chords(int(a), int(b))
+        return moves
+
+    def _chords(self, a: int, b: int) -> list[MoveSpec]:
+        if b - a >= 2:
+            distance = line_deviations(self.poses[a], self.poses[b], self.points[a:b + 1], self.z[a:b + 1],
+                                       self.tol, give_up=self.tol)[0]
+            if np.max(distance) > self.tol:
+                worst = a + 1 + int(np.argmax(distance[1:-1]))
+                return self._chords(a, worst) + self._chords(worst, b)
+        return [MoveSpec("LIN", (b,))]
+
+    # -- CIRC ---------------------------------------------------------------------------------
+
+    def arc_moves(self, span: tuple[int, int]) -> list[MoveSpec]:
+        points, settings = self.points, self.settings
+        i, j = span
+        s = _lengths(points, i, j)
+        total = s[-1]
+        # sweep of the whole span from the arc length (the chords are within tolerance of the circle)
+        closed = np.linalg.norm(points[j] - points[i]) < 1e-9
+        circle = _arc_fits(points, i, j, settings.tolerance) if not closed else None
+        radius = circle.radius if circle is not None else _radius_of_loop(points[i:j + 1])
+        sweep = total / max(radius, 1e-12)
+        parts = max(1, math.ceil(sweep / settings.max_sweep - 1e-9), 2 if closed else 1)
+        bounds = [i + int(np.argmin(np.abs(s - total * k / parts))) for k in range(parts + 1)]
+        moves: list[MoveSpec] = []
+        for a, b in zip(bounds[:-1], bounds[1:]):
+            moves += self.arc_piece(a, b)
+        return moves
+
+    def arc_piece(self, a: int, b: int) -> list[MoveSpec]:
+        """CIRC from a to b, split while the slerped orientation strays from the points' own;
+        through another auxiliary point, or split in two, where the planner's arc misses a point
+        (LINs where too few points are left for two arcs)."""
+        if b - a < 2:
+            return [MoveSpec("LIN", (b,))]
+        m = _middle(self.points, a, b)
+        if _slerp_error(self.points, self.rotations, a, b) > self.settings.angular and b - a >= 4:
+            return self.arc_piece(a, m) + self.arc_piece(m, b)
+        for via in self._vias(a, b, m):
+            if self._circ_holds(a, via, b):
+                return [MoveSpec("CIRC", (via, b))]
+        if b - a >= 2 * (MIN_ARC_POINTS - 1):
+            return self.arc_piece(a, m) + self.arc_piece(m, b)
+        return self.lines(a, b)
+
+    def _vias(self, a: int, b: int, middle: int) -> list[int]:
+        s = _lengths(self.points, a, b)
+        out = [middle]
+        for f in VIAS[1:]:
+            via = a + int(np.argmin(np.abs(s - f * s[-1])))
+            if a < via < b and via not in out:
+                out.append(via)
+        return out
+
+    def _circ_holds(self, a: int, via: int, b: int) -> bool:
+        """The planner's CIRC a -> via -> b keeps the points a..b within the tolerance: a circle
+        it accepts (radius >= MIN_RADIUS), round the short way (at most half a turn, or
+        1.25 max_sweep where that is more: a circle through three points that runs the long way
+        round leaves the points' path)."""
+        circle = circle_of(self.points[a], self.points[via], self.points[b])
+        if circle is None or circle.radius < MIN_RADIUS or \
+                circle.sweep > max(math.pi, 1.25 * self.settings.max_sweep):
+            return False
+        distance = arc_deviations(self.poses[a], self.poses[via], self.poses[b], self.points[a:b + 1],
+                                  self.z[a:b + 1], self.tol, circle, give_up=self.tol)[0]
+        return bool(np.max(distance) <= self.tol)
+
+    # -- SPLINE -------------------------------------------------------------------------------
+
+    def spline_or_lines(self, i: int, j: int) -> list[MoveSpec]:
+        """A SPLINE through the kept points of i..j if it stays within the tolerance of the
+        polyline and of every point (the points it misses added as nodes, a few rounds); else
+        through every point; else LINs."""
+        if j - i < 2:
+            return [MoveSpec("LIN", (j,))]
+        kept = _keep(self.points, self.z, i, j, self.settings)
+        for nodes in (kept, np.arange(i, j + 1)):
+            for _ in range(SPLINE_ROUNDS if len(nodes) < j - i + 1 else 1):
+                if len(nodes) < 3 or spline_deviation(self.points[nodes], self.points[i:j + 1]) > self.tol:
+                    break
+                missed = self._missed(nodes)
+                if not len(missed):
+                    return [MoveSpec("SPLINE", tuple(int(k) for k in nodes[1:]))]
+                nodes = np.union1d(nodes, missed)
+        return self.lines(i, j)
+
+    def _missed(self, nodes: np.ndarray) -> np.ndarray:
+        """Per span between two nodes, the point furthest from the planner's SPLINE through
+        `nodes`, where it is further than the tolerance."""
+        i, j = int(nodes[0]), int(nodes[-1])
+        distance = spline_deviations(spline_path(self.poses[nodes]), self.points[i:j + 1], self.z[i:j + 1],
+                                     self.tol, give_up=self.tol)[0]
+        distance[nodes - i] = 0.0  # on the curve (the measure's own error aside)
+        if np.max(distance) <= self.tol:
+            return np.array([], dtype=int)
+        span = np.searchsorted(nodes, np.arange(i, j + 1), side="right") - 1
+        worst = {}
+        for k in np.flatnonzero(distance > self.tol):
+            if span[k] not in worst or distance[k] > distance[worst[span[k]]]:
+                worst[span[k]] = k
+        return np.array(sorted(worst.values()), dtype=int) + i
+
+
+def _lengths(points, i: int, j: int) -> np.ndarray:
+    """Cumulative polyline length from point i at points i..j."""
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points[i:j + 1], axis=0), axis=1))])
 
 
 def _weak(points, piece) -> bool:
@@ -140,11 +281,7 @@ def _arc_fits(points, i: int, j: int, tolerance: float):
         circle = circle_through_points(points[i], points[m], points[j])
     except CollinearPointsError:
         return None
-    centre, normal = np.asarray(circle.center), np.asarray(circle.normal)
-    rel = points[i:j + 1] - centre
-    height = rel @ normal
-    radial = np.linalg.norm(rel - height[:, None] * normal, axis=1) - circle.radius
-    if np.any(np.abs(height) > tolerance) or np.any(np.abs(radial) > tolerance):
+    if np.any(_off_circle(points[i:j + 1], circle) > tolerance):
         return None
     angles = np.array([circle.angle_of(p) for p in points[i:j + 1]])
     angles[0], angles[-1] = 0.0, circle.sweep  # the ends exactly, whatever the rounding
@@ -154,7 +291,7 @@ def _arc_fits(points, i: int, j: int, tolerance: float):
 
 
 def _middle(points, i: int, j: int) -> int:
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points[i:j + 1], axis=0), axis=1))])
+    s = _lengths(points, i, j)
     m = i + int(np.argmin(np.abs(s - s[-1] / 2)))
     return min(max(m, i + 1), j - 1)
 
@@ -174,13 +311,19 @@ def _whole_circle(points: np.ndarray, settings: FitSettings):
         circle = circle_through_points(a, b, c)
     except CollinearPointsError:
         return None
+    if np.all(_off_circle(points, circle) <= settings.tolerance):
+        return (0, n)
+    return None
+
+
+def _off_circle(points, circle) -> np.ndarray:
+    """Distance of every point from the whole circle (its height over the circle's plane and its
+    radial error together)."""
     rel = points - np.asarray(circle.center)
     normal = np.asarray(circle.normal)
     height = rel @ normal
     radial = np.linalg.norm(rel - height[:, None] * normal, axis=1) - circle.radius
-    if np.all(np.abs(height) <= settings.tolerance) and np.all(np.abs(radial) <= settings.tolerance):
-        return (0, n)
-    return None
+    return np.hypot(height, radial)
 
 
 # -- moves ------------------------------------------------------------------------------------
@@ -193,60 +336,21 @@ def _keep(points, z, i: int, j: int, settings: FitSettings) -> np.ndarray:
     return local + i
 
 
-def _arc_moves(points, rotations, span: tuple[int, int], settings: FitSettings) -> list[MoveSpec]:
-    i, j = span
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points[i:j + 1], axis=0), axis=1))])
-    total = s[-1]
-    # sweep of the whole span from the arc length (the chords are within tolerance of the circle)
-    closed = np.linalg.norm(points[j] - points[i]) < 1e-9
-    circle = _arc_fits(points, i, j, settings.tolerance) if not closed else None
-    radius = circle.radius if circle is not None else _radius_of_loop(points[i:j + 1])
-    sweep = total / max(radius, 1e-12)
-    parts = max(1, math.ceil(sweep / settings.max_sweep - 1e-9), 2 if closed else 1)
-    bounds = [i + int(np.argmin(np.abs(s - total * k / parts))) for k in range(parts + 1)]
-    moves: list[MoveSpec] = []
-    for a, b in zip(bounds[:-1], bounds[1:]):
-        moves += _arc_piece(points, rotations, a, b, settings)
-    return moves
-
-
 def _radius_of_loop(points) -> float:
     centre = points[:-1].mean(axis=0)
     return float(np.mean(np.linalg.norm(points[:-1] - centre, axis=1)))
-
-
-def _arc_piece(points, rotations, a: int, b: int, settings: FitSettings) -> list[MoveSpec]:
-    """CIRC from a to b, split while the slerped orientation strays from the points' own."""
-    if b - a < 2:
-        return [MoveSpec("LIN", (b,))]
-    m = _middle(points, a, b)
-    if _slerp_error(points, rotations, a, b) > settings.angular and b - a >= 4:
-        return _arc_piece(points, rotations, a, m, settings) + _arc_piece(points, rotations, m, b, settings)
-    return [MoveSpec("CIRC", (m, b))]
 
 
 def _slerp_error(points, rotations, a: int, b: int) -> float:
     """Largest angle between the tool axis slerped from a to b and the points' own tool axis."""
     from olp.geometry import matrix_to_quat, quat_slerp, quat_to_matrix
 
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points[a:b + 1], axis=0), axis=1))])
+    s = _lengths(points, a, b)
     u = s / max(s[-1], 1e-12)
     q = quat_slerp(matrix_to_quat(rotations[a]), matrix_to_quat(rotations[b]), u)
     z = quat_to_matrix(q)[:, :, 2]
     own = rotations[a:b + 1, :, 2]
     return float(np.max(np.arccos(np.clip(np.einsum("ij,ij->i", z, own), -1.0, 1.0))))
-
-
-def _spline_or_lines(points, rotations, i: int, j: int, settings: FitSettings) -> list[MoveSpec]:
-    """A SPLINE through the kept points of i..j if it stays within the tolerance of the
-    polyline; else through every point; else LINs."""
-    z = np.asarray(rotations)[:, :, 2]
-    if j - i < 2:
-        return [MoveSpec("LIN", (j,))]
-    for keep in (_keep(points, z, i, j, settings), np.arange(i, j + 1)):
-        if len(keep) >= 3 and spline_deviation(points[keep], points[i:j + 1]) <= settings.tolerance:
-            return [MoveSpec("SPLINE", tuple(int(k) for k in keep[1:]))]
-    return [MoveSpec("LIN", (int(t),)) for t in _keep(points, z, i, j, settings)[1:]]
 
 
 def spline_deviation(nodes: np.ndarray, polyline: np.ndarray, per_segment: int = 16) -> float:
