@@ -6,11 +6,14 @@ chords inside it; it is recognised as an arc when the vertices lie within the to
 circle, and the CIRC then follows the true round edge.
 
 Every move returned keeps every point it covers (from the point it starts at to the one it
-ends at) within the tolerance of the path the planner makes of it, measured as the lead-through
-simplifier measures (`olp.teach.tolerance`: LIN and CIRC in closed form, SPLINE on its planner
-curve): a LIN that does not hold is split at its worst point, a CIRC gets another auxiliary
-point or is split in two, a SPLINE gets the points it misses as nodes. A SPLINE also stays
-within the tolerance of the points' polyline (it may not swing out between them).
+ends at) within the position tolerance of the path the planner makes of it, measured as the
+lead-through simplifier measures (`olp.teach.tolerance`: LIN and CIRC in closed form, SPLINE on
+the planner's natural cubic through its nodes): a LIN that does not hold is split at its worst
+point, a CIRC gets another auxiliary point or is split in two (LINs where too few points are
+left), a SPLINE gets the points it misses as nodes. A SPLINE also stays within the tolerance of
+the points' polyline (it may not swing out between them); a CIRC is only taken on a circle the
+planner accepts (radius at least `olp.motion.circ.MIN_RADIUS`) and round the short way. The
+orientation keeps its own rule (`FitSettings.angular`).
 """
 
 from __future__ import annotations
@@ -48,7 +51,7 @@ class MoveSpec:
 
 @dataclass(frozen=True)
 class FitSettings:
-    tolerance: float = 5e-5  # m: largest distance of the path from the points it replaces
+    tolerance: float = 5e-5  # m: largest distance of a point from the path of the move covering it
     angular: float = math.radians(5.0)  # rad: largest orientation change between kept points
     motion: str = "auto"  # 'auto' (LIN, CIRC, SPLINE), 'lin' (LIN only), 'spline'
     circles: bool = True  # 'auto' may use CIRC
