@@ -122,13 +122,19 @@ class _Fitter:
         return moves
 
     def _chords(self, a: int, b: int) -> list[MoveSpec]:
-        if b - a >= 2:
-            distance = line_deviations(self.poses[a], self.poses[b], self.points[a:b + 1], self.z[a:b + 1],
-                                       self.tol, give_up=self.tol)[0]
-            if np.max(distance) > self.tol:
-                worst = a + 1 + int(np.argmax(distance[1:-1]))
-                return self._chords(a, worst) + self._chords(worst, b)
-        return [MoveSpec("LIN", (b,))]
+        """LINs from a to b: the chord, split at its worst point while it misses one."""
+        ends, todo = [], [b]
+        while todo:  # the ends still to reach, the next one last
+            b = todo[-1]
+            if b - a >= 2:
+                distance = line_deviations(self.poses[a], self.poses[b], self.points[a:b + 1], self.z[a:b + 1],
+                                           self.tol, give_up=self.tol)[0]
+                if np.max(distance) > self.tol:
+                    todo.append(a + 1 + int(np.argmax(distance[1:-1])))
+                    continue
+            ends.append(todo.pop())
+            a = b
+        return [MoveSpec("LIN", (int(e),)) for e in ends]
 
     # -- CIRC ---------------------------------------------------------------------------------
 
