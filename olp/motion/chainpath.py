@@ -327,7 +327,8 @@ def grid_limits(robot, path: ChainPath, grid, checks: Checks):
     vel, acc, tcp_v, ori_v, tcp_a = at[:, :n], at[:, n:2 * n], at[:, 2 * n], at[:, 2 * n + 1], at[:, 2 * n + 2]
     dq = np.abs(checks.d1[at_grid])
     rate, ori_rate = checks.rate[at_grid], checks.turn[at_grid]
-    rate_d = gradient(rate, grid) if len(grid) > 2 else np.zeros_like(rate)
+    # (no TCP limit on a joint path: its rates are 0 and their slope is not used)
+    rate_d = gradient(rate, grid) if len(grid) > 2 and path.cartesian else np.zeros_like(rate)
     with np.errstate(divide="ignore", over="ignore"):
         x_max = np.minimum(row_min((vel / dq) ** 2), np.minimum((tcp_v / rate) ** 2, (ori_v / ori_rate) ** 2))
     a_max = np.column_stack([acc, np.where(np.isfinite(tcp_a), tcp_a, BIG)])
