@@ -52,7 +52,7 @@ def test_olp_help_imports_nothing_heavy():
 # reach maps, placement) and planning (OMPL paths around collisions) plan and check like testing
 # does; the GUI and the CLI call them. fleet (olp check-all) checks many programs as testing does.
 LAYERS = (
-    ("errors",), ("files", "meshfiles", "events", "issues"),
+    ("errors",), ("files", "meshfiles", "events", "issues", "native"),
     ("geometry",), ("robot",), ("cell",), ("program",), ("motion",), ("sim", "post", "calibration"), ("testing", "optimise", "planning"),
     ("fleet",), ("teach",), ("controller",), ("session",), ("gui",), ("cli",),
 )

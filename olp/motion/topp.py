@@ -18,28 +18,18 @@ from __future__ import annotations
 import functools
 import logging
 import math
-import os
 
 import numpy as np
 from scipy.interpolate import PPoly
 
 from olp.motion.chainpath import ChainPath
 from olp.motion.errors import SpeedNotReachable
+from olp.native import load
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
 
 
-def _load_kernel():
-    if os.environ.get("OLP_PURE_PYTHON", "").strip() not in ("", "0"):
-        return None
-    try:
-        from olp.motion import _toppkernel
-    except ImportError:
-        return None
-    return _toppkernel
-
-
-kernel = _load_kernel()
+kernel = load("olp.motion._toppkernel")
 # what kernel.rest_to_rest returns
 DONE, NOT_CONTROLLABLE, GAVE_UP, BAD_GRID, NOT_TAKEN = range(5)
 

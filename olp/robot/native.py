@@ -9,17 +9,7 @@ each call, so a test can switch it off (monkeypatch `kernel` to None).
 
 from __future__ import annotations
 
-import os
+from olp.native import load
 
 
-def _load():
-    if os.environ.get("OLP_PURE_PYTHON", "").strip() not in ("", "0"):
-        return None
-    try:
-        from olp.robot import _ikkernel
-    except ImportError:
-        return None
-    return _ikkernel
-
-
-kernel = _load()
+kernel = load("olp.robot._ikkernel")

@@ -9,17 +9,7 @@ phase, so a test can switch it off (monkeypatch `kernel` to None).
 
 from __future__ import annotations
 
-import os
+from olp.native import load
 
 
-def _load():
-    if os.environ.get("OLP_PURE_PYTHON", "").strip() not in ("", "0"):
-        return None
-    try:
-        from olp.sim import _sweepkernel
-    except ImportError:
-        return None
-    return _sweepkernel
-
-
-kernel = _load()
+kernel = load("olp.sim._sweepkernel")

@@ -18,6 +18,7 @@ import olp.motion.timing as timing
 import olp.motion.topp as topp
 from olp.motion import plan_instructions
 from olp.motion.errors import SpeedNotReachable
+from olp.native import load
 from olp.program import Circ, Lin, Ptp, JointTarget
 
 from .conftest import nominal, offset_target
@@ -28,9 +29,9 @@ needs_kernel = pytest.mark.skipif(COMPILED is None, reason="the topp kernel is n
 
 def test_the_kernel_is_built_in_this_checkout(monkeypatch):
     monkeypatch.delenv("OLP_PURE_PYTHON", raising=False)
-    assert topp._load_kernel() is not None, "olp/motion/_toppkernel.c is not built: run scripts/bootstrap"
+    assert load("olp.motion._toppkernel") is not None, "olp/motion/_toppkernel.c is not built: run scripts/bootstrap"
     monkeypatch.setenv("OLP_PURE_PYTHON", "1")
-    assert topp._load_kernel() is None
+    assert load("olp.motion._toppkernel") is None
 
 
 @needs_kernel

@@ -13,6 +13,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from olp.native import load
 from olp.sim import native
 from olp.sim.path import JointPath
 from olp.sim.sweep import Phase, SweepOptions, sweep
@@ -31,7 +32,7 @@ def test_the_kernel_is_built_in_this_checkout():
 
 def test_olp_pure_python_switches_the_kernel_off(monkeypatch):
     monkeypatch.setenv("OLP_PURE_PYTHON", "1")
-    assert native._load() is None
+    assert load("olp.sim._sweepkernel") is None
 
 
 def _outcome(result) -> tuple:
