@@ -33,6 +33,13 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """np.cross of two 3-vectors in floats (its products and differences, without its wrappers)."""
+    a1, a2, a3 = a.tolist()
+    b1, b2, b3 = b.tolist()
+    return np.array([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1])
+
+
 @dataclass(frozen=True)
 class Circle:
     """A circular arc in 3D.
@@ -80,7 +87,7 @@ def circle_through_points(p1, p2, p3) -> Circle:
     """
     p1, p2, p3 = _point(p1, "p1"), _point(p2, "p2"), _point(p3, "p3")
     a, b = p2 - p1, p3 - p1
-    axb = np.cross(a, b)
+    axb = _cross(a, b)
     longest = max(np.linalg.norm(a), np.linalg.norm(b), np.linalg.norm(p3 - p2))
     area = 0.5 * np.linalg.norm(axb)
     if longest == 0 or area / longest**2 < COLLINEAR_TOL:
@@ -90,11 +97,11 @@ def circle_through_points(p1, p2, p3) -> Circle:
         )
     # Circumcentre relative to p1: ((|a|^2 b - |b|^2 a) x (a x b)) / (2 |a x b|^2). It is
     # equidistant from 0, a and b and lies in their plane (it is perpendicular to a x b).
-    center = p1 + np.cross(a @ a * b - b @ b * a, axb) / (2 * (axb @ axb))
+    center = p1 + _cross(a @ a * b - b @ b * a, axb) / (2 * (axb @ axb))
     normal = _unit(axb)  # (p2 - p1) x (p3 - p1): p1 -> p2 -> p3 is counter-clockwise about it
     r1 = p1 - center
     u = _unit(r1 - (r1 @ normal) * normal)  # drop the rounding-level out-of-plane part
-    v = np.cross(normal, u)
+    v = _cross(normal, u)
     circle = Circle(
         center=tuple(float(c) for c in center),
         radius=float(np.linalg.norm(r1)),

@@ -270,8 +270,23 @@ def matrices_to_poses(matrices) -> list[Pose]:
 
 def tool_inverse(tool):
     """TCP -> flange: the inverse of a tool (its TCP in the flange frame), a Pose for a Pose, else
-    the inverse of the 4x4 matrix."""
-    return tool.inv() if isinstance(tool, Pose) else np.linalg.inv(tool)
+    the inverse of the 4x4 matrix. A read-only matrix that owns its numbers (a tool as
+    `olp.motion.resolve.TargetResolver.tool` keeps it) is inverted once; its inverse is read-only."""
+    if isinstance(tool, Pose):
+        return tool.inv()
+    if isinstance(tool, np.ndarray) and not tool.flags.writeable and tool.flags.owndata:
+        found = _INVERSES.get(id(tool))
+        if found is None or found[0] is not tool:
+            if len(_INVERSES) >= 64:
+                _INVERSES.clear()
+            inverse = np.linalg.inv(tool)
+            inverse.flags.writeable = False
+            found = _INVERSES[id(tool)] = (tool, inverse)
+        return found[1]
+    return np.linalg.inv(tool)
+
+
+_INVERSES: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # id -> (kept tool matrix, its inverse)
 
 
 def flange_of(tcp, tool):

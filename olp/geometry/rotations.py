@@ -294,7 +294,7 @@ def matrix_to_quat(R) -> np.ndarray:
     """
     R = _as_matrices(R)
     if R.shape == (3, 3):  # one matrix: the chosen candidate alone, the same operations in floats
-        return quat_canonical(quat_normalize(np.array(_quat_candidate(*R.ravel().tolist()))))
+        return np.array(_unit_canonical(*_quat_candidate(*R.ravel().tolist())))
     m = R.reshape(R.shape[:-2] + (9,))  # r11 r12 r13 r21 r22 r23 r31 r32 r33
     diag = m[..., [0, 4, 8]]
     tr = diag[..., 0] + diag[..., 1] + diag[..., 2]
@@ -324,6 +324,17 @@ def _quat_candidate(r11, r12, r13, r21, r22, r23, r31, r32, r33) -> list[float]:
     if best == 2:
         return [r13 - r31, r12 + r21, 1 + 2 * r22 - tr, r23 + r32]
     return [r21 - r12, r13 + r31, r23 + r32, 1 + 2 * r33 - tr]
+
+
+def _unit_canonical(w: float, x: float, y: float, z: float) -> list[float]:
+    """quat_canonical(quat_normalize(q)) of one quaternion in floats (numpy's sum of the squares
+    runs from 0 in order)."""
+    n = math.sqrt(0.0 + w * w + x * x + y * y + z * z)
+    if not 0.0 < n < math.inf:
+        raise ValueError("cannot normalise a zero or non-finite quaternion")
+    q = [w / n, x / n, y / n, z / n]
+    lead = next((v for v in q if v != 0), q[3])
+    return [-v + 0.0 for v in q] if lead < 0 else [v + 0.0 for v in q]
 
 
 def quat_angle(q1, q2):

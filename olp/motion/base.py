@@ -117,17 +117,33 @@ class MovePath:
         dp = (ends[1, :3, 3] - ends[0, :3, 3]) / (hi - lo)
         if self.geometry.mode == "joint":  # wrist axes linear in u, the arm follows the position
             dw = self.q[-1, 3:] - self.q[0, 3:]
-            dq_arm = np.linalg.lstsq(jac[:3, :3], dp - jac[:3, 3:] @ dw, rcond=None)[0]
+            dq_arm = _lstsq(jac[:3, :3], dp - jac[:3, 3:] @ dw)
             return np.concatenate([dq_arm, dw])
         rel = ends[1, :3, :3] @ ends[0, :3, :3].T
         w = 0.5 * np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]]) / (hi - lo)
-        return np.linalg.lstsq(jac, np.concatenate([dp, w]), rcond=None)[0]
+        return _lstsq(jac, np.concatenate([dp, w]))
 
     def position_at(self, u, robot) -> np.ndarray:
         """TCP positions (N, 3) at fractions u: the exact path for Cartesian moves."""
         if self.kind == "cartesian":
             return self.geometry.positions(u)
         return (flange_poses(robot.chain, self.q_at(u)) @ self.tool)[:, :3, 3]
+
+
+def _lstsq(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """np.linalg.lstsq(a, b, rcond=None)[0] for a matrix and a vector: the LAPACK call it makes
+    (numpy's gufunc, the same numbers) without its wrapper, which costs as much again; its own
+    path where the numbers are not finite (it raises or warns as it does)."""
+    if _LSTSQ is not None and np.isfinite(a).all() and np.isfinite(b).all():
+        rcond = _EPS * max(a.shape)
+        x = _LSTSQ(a, b[:, None], rcond, signature="ddd->ddid")[0][:, 0]
+        if np.isfinite(x).all():
+            return x
+    return np.linalg.lstsq(a, b, rcond=None)[0]
+
+
+_LSTSQ = getattr(getattr(np.linalg, "_umath_linalg", None), "lstsq", None)
+_EPS = float(np.finfo(float).eps)
 
 
 class CartesianPath:
