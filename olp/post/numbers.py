@@ -97,11 +97,14 @@ def fixed_rows_read(values, decimals, min_decimals) -> tuple[list[tuple[str, ...
     # (k < 1e9 with at most 9 decimals: the digits' layout stays within int64)
     exact = (np.abs(scaled - k) < 0.5 - 1e-6) & (np.abs(scaled) < 1e9) & (places <= 9)
     digits = np.abs(np.where(exact, k, 0.0)).astype(np.int64)
-    shown = places.copy()  # decimals written: d less the trailing zeros, down to the minimum
-    for _ in range(int(np.max(places - least, initial=0))):
-        drop = (digits % 10 == 0) & (shown > least)
-        shown -= drop
-        digits = np.where(drop, digits // 10, digits)
+    # decimals written: d less the trailing zeros, down to the minimum (k divisible by 10^j is
+    # divisible by every lower power: the zeros are the count of such j up to d - the minimum)
+    room = places - least
+    zeros = np.zeros(values.shape, dtype=np.int64)
+    for j in range(1, int(np.max(room, initial=0)) + 1):
+        zeros += (digits % _POWERS[j] == 0) & (room >= j)
+    shown = places - zeros
+    digits //= _POWERS[zeros]
     zero = digits == 0
     shown[zero] = least[zero]  # 0 with the least decimals, and never '-0'
     shown[~exact] = 0  # (written by fixed())
