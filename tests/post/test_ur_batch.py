@@ -130,3 +130,27 @@ def test_solutions_equal_to_8_decimals_are_dropped_as_robot_ik_drops_them():
         kept = {b for _, b in _unique(rows)}
         assert {b for b in range(8) if keep[n, b] and not np.isnan(q[n, b, 0])} == kept
     assert 30 < (~keep).sum() < 170
+
+
+def test_an_imported_point_without_joints_used_twice_is_solved_once(tmp_path):
+    # the import solves the flange poses, the written joints' TCP and the points' branches in batches;
+    # a point whose joints the first move's solution gave is checked at the second move as well
+    from olp.cell import load_cell
+    from olp.geometry import rotations as rot
+    from olp.post import load_post
+    from tests.post.conftest import CELLS
+
+    cell = load_cell(CELLS / "ur_pick")
+    robot = load_robot(cell.robot().model)
+    flange = robot.fk_batch(np.array([[0.3, -1.4, 1.2, -1.3, -1.5, 0.4]]))[0]
+    pose = ", ".join(repr(float(v)) for v in [*flange[:3, 3], *rot.matrix_to_rotvec(flange[:3, :3])])
+    path = tmp_path / "twice.script"
+    path.write_text(f"def twice():\n  global p_A = p[{pose}]\n  movel(p_A, v=0.1)\n  movel(p_A, v=0.2)\n"
+                    "  movej([0.3, -1.4, 1.2, -1.3, -1.5, 0.4], v=0.5)\nend\n", encoding="utf-8")
+    back = load_post("ur_script").import_(path, cell=cell)
+    assert [i.kind for i in back.issues if i.severity != "info"] == []
+    point = back.program.points["A"]
+    hint = np.asarray(point.joints_hint)
+    np.testing.assert_allclose(robot.fk_batch(hint[None])[0], flange, atol=1e-9)
+    assert point.branch == robot.branch(hint)
+    assert [back.program.resolve(ins.target) for ins in back.program.instructions[:2]] == [point, point]
