@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from olp.post.kinematics import ANY, ArmSolver, Constraints
+from olp.robot import native
 from olp.robot.library import load_robot
 
 
@@ -27,14 +28,20 @@ def one_by_one(solver, mats, seeds, wanted):
 def assert_same(batch, single, seeds, ties: int = 0):
     """The same answers, but for at most `ties` points where two solutions are equally near the
     seed (to rounding: Robot.ik sorts by the squared distance, the batch takes per axis the nearest
-    turn; both are the nearest)."""
+    turn; both are the nearest). Without the compiled kernel the numpy batch and the Python closed
+    form differ by ~1e-12, which can change which of two solutions equal to 8 decimals (a stretched
+    elbow) is kept: such twins are the same solution."""
     q, found, code = batch
     q1, found1, code1 = single
     np.testing.assert_array_equal(found, found1)
     differ = (code != code1) | np.any(np.abs(q - q1) > 1e-12, axis=1)
+    twins = np.all(np.abs(q - q1) <= 1e-7, axis=1)
+    tie = differ & ~twins
     distance = np.sum((q - seeds) ** 2, axis=1), np.sum((q1 - seeds) ** 2, axis=1)
-    np.testing.assert_allclose(distance[0][differ], distance[1][differ], rtol=1e-12)
-    assert differ.sum() <= ties
+    np.testing.assert_allclose(distance[0][tie], distance[1][tie], rtol=1e-12, atol=1e-12)
+    assert tie.sum() <= ties
+    if native.kernel is not None:  # compiled: the same closed form pose by pose, no twin changes
+        assert (differ & twins).sum() == 0
 
 
 def edge_joints(robot, rng, n):
