@@ -361,15 +361,21 @@ static int get_buffers(PyObject **objs, Py_buffer *views, int n, int writable)
 
 static void release_buffers(Py_buffer *views, int n);
 
-/* the buffers of a call's n arguments, all float64 arrays, the last `writable` writable; the
- * number of joints of the first (batch._Prepared.packed: STEP values per joint and 12) */
-static Py_ssize_t argument_buffers(PyObject *args, Py_buffer *views, int n, int writable, const char *name)
+/* the C-contiguous buffers of a call's n positional arguments, the last `writable` writable; -1 (the
+ * error set) when there are not n or a buffer is not to be had */
+static int call_buffers(PyObject *args, Py_buffer *views, int n, int writable, const char *name)
 {
     if (PyTuple_GET_SIZE(args) != n) {
         PyErr_Format(PyExc_TypeError, "%s takes %d arguments", name, n);
         return -1;
     }
-    if (get_buffers(PySequence_Fast_ITEMS(args), views, n, writable) < 0)
+    return get_buffers(PySequence_Fast_ITEMS(args), views, n, writable);
+}
+
+/* call_buffers, all of them float64 */
+static int float_buffers(PyObject *args, Py_buffer *views, int n, int writable, const char *name)
+{
+    if (call_buffers(args, views, n, writable, name) < 0)
         return -1;
     for (int i = 0; i < n; i++) {
         if (strcmp(views[i].format, "d")) {
@@ -378,6 +384,15 @@ static Py_ssize_t argument_buffers(PyObject *args, Py_buffer *views, int n, int 
             return -1;
         }
     }
+    return 0;
+}
+
+/* the buffers of a call's n arguments, all float64 arrays, the last `writable` writable; the
+ * number of joints of the first (batch._Prepared.packed: STEP values per joint and 12) */
+static Py_ssize_t argument_buffers(PyObject *args, Py_buffer *views, int n, int writable, const char *name)
+{
+    if (float_buffers(args, views, n, writable, name) < 0)
+        return -1;
     Py_ssize_t dof = (views[0].len / (Py_ssize_t)sizeof(double) - 12) / STEP;
     if (dof < 1 || views[0].len != (dof * STEP + 12) * (Py_ssize_t)sizeof(double)) {
         PyErr_Format(PyExc_ValueError, "%s: the chain's steps (batch._Prepared.packed) expected first", name);
@@ -1656,18 +1671,12 @@ static double row_norm(const double *a, const double *b, Py_ssize_t dof, int wra
  * sample, norms over rows of squares from +0 (dof < 8, so numpy sums them in order too). */
 static PyObject *follow_track(PyObject *self, PyObject *args)
 {
-    PyObject *objs[3];
-    if (!PyArg_ParseTuple(args, "OOO", &objs[0], &objs[1], &objs[2]))
-        return NULL;
     Py_buffer views[3];
-    if (get_buffers(objs, views, 3, 1) < 0)
+    if (float_buffers(args, views, 3, 1, "follow_track") < 0)
         return NULL;
     PyObject *result = NULL;
-    const Py_ssize_t d = sizeof(double);
-    const Py_ssize_t dof = views[1].len / d;
-    const Py_ssize_t n = dof > 0 ? views[2].len / (dof * d) : 0;
-    if (strcmp(views[0].format, "d") || strcmp(views[1].format, "d") || strcmp(views[2].format, "d") || dof < 1 ||
-        dof > 7 || n < 1 || views[2].len != n * dof * d || views[0].len != n * 8 * dof * d) {
+    const Py_ssize_t d = sizeof(double), dof = views[1].len / d, n = dof > 0 ? views[2].len / (dof * d) : 0;
+    if (dof < 1 || dof > 7 || n < 1 || views[2].len != n * dof * d || views[0].len != n * 8 * dof * d) {
         PyErr_SetString(PyExc_ValueError, "follow_track: float64 (N,8,dof), (dof,), (N,dof) expected, dof < 8");
         goto done;
     }
@@ -1741,21 +1750,12 @@ done:
  * ulp or two of them: they are compared with tolerances, not passed on). */
 static PyObject *path_check(PyObject *self, PyObject *args)
 {
-    PyObject *objs[8];
-    if (!PyArg_ParseTuple(args, "OOOOOOOO", &objs[0], &objs[1], &objs[2], &objs[3], &objs[4], &objs[5], &objs[6],
-                          &objs[7]))
-        return NULL;
     Py_buffer views[8];
-    if (get_buffers(objs, views, 8, 1) < 0)
+    if (float_buffers(args, views, 8, 1, "path_check") < 0)
         return NULL;
     PyObject *result = NULL;
-    const Py_ssize_t d = sizeof(double);
-    const Py_ssize_t dof = views[5].len / d;
-    const Py_ssize_t n = dof > 0 ? views[0].len / (dof * d) : 0;
-    int floats = 1;
-    for (int i = 0; i < 8; i++)
-        floats &= !strcmp(views[i].format, "d");
-    if (!floats || dof < 3 || n < 1 || views[0].len != n * dof * d || views[1].len != n * dof * 3 * d ||
+    const Py_ssize_t d = sizeof(double), dof = views[5].len / d, n = dof > 0 ? views[0].len / (dof * d) : 0;
+    if (dof < 3 || n < 1 || views[0].len != n * dof * d || views[1].len != n * dof * 3 * d ||
         views[2].len != n * dof * 3 * d || views[3].len != n * 16 * d || views[4].len != 10 * d ||
         views[6].len != dof * d || views[7].len != n * 3 * d) {
         PyErr_SetString(PyExc_ValueError, "path_check: float64 (N,dof), (N,dof,3) twice, (N,4,4), (10,), (dof,) "
