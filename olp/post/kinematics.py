@@ -34,9 +34,10 @@ LIMIT_TOL = 1e-10
 
 # (shoulder, elbow) bits of the 8 closed-form solutions, in ik_opw.BRANCH_SIGNS order
 _ARM_BITS = np.array([4 * (s < 0) + 2 * (e > 0) for s, e, _ in ik_opw.BRANCH_SIGNS])
-# |axis 6 . axis 1| under which a UR pose may be at the wrist singularity (axis 6 parallel to axes
-# 2-4, which are normal to axis 1): |sin| of the closed form's wrist angle is at least this, so
-# elsewhere it is far above ik_ur.SINGULAR and q6 does not depend on the hint
+# A UR pose at the wrist singularity has axis 6 parallel to the turned axes 2-4 (normal to axis 1,
+# the wrist centre W at the chain's offset along them): |axis 6 . axis 1| and |(W - o1) . axis 6| -
+# |offset| (m) are at most |sin| of the closed form's wrist angle (times W's distance), so a pose
+# with either above this is far from ik_ur.SINGULAR and its q6 does not depend on the hint
 _UR_NEAR_SINGULAR = 1e-6
 
 
@@ -69,8 +70,7 @@ class Candidates:
         self._arm = _ArmBits(robot, q)
         self._rows = np.arange(len(q))  # these poses' rows in _arm (a part shares its whole's)
         self.wrist = solver.sign[4] * self.q[:, :, 4] + solver.offset[4] < 0.0  # (N, 8, K), as Robot.ik labels
-        axis6 = matrices[:, :3, :3] @ robot.ur.axis6_in_flange
-        self.singular = np.abs(axis6 @ robot.ur.a[0]) < _UR_NEAR_SINGULAR
+        self.singular = _ur_near_singular(robot.ur, matrices)
 
     def arm(self, rows, branches) -> np.ndarray:
         """UR: the shoulder and elbow bits of branch `branches[i]` of pose `rows[i]` (made when first asked)."""
@@ -119,6 +119,15 @@ def _first_of_equals(q: np.ndarray) -> np.ndarray:
 
 def _rounded(q) -> tuple:
     return tuple(round(float(x), 8) for x in q)
+
+
+def _ur_near_singular(ur, matrices: np.ndarray) -> np.ndarray:
+    """(N,) the UR poses that may be at the wrist singularity (see _UR_NEAR_SINGULAR)."""
+    rot = matrices[:, :3, :3]
+    axis6 = rot @ ur.axis6_in_flange
+    centre = rot @ ur.wrist_in_flange + matrices[:, :3, 3] - ur.o[0]
+    along = np.abs(np.einsum("ij,ij->i", centre, axis6)) - abs(ur.offset)
+    return (np.abs(axis6 @ ur.a[0]) < _UR_NEAR_SINGULAR) & (np.abs(along) < _UR_NEAR_SINGULAR)
 
 
 class _ArmBits:

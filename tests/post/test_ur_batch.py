@@ -161,3 +161,26 @@ def test_an_imported_point_without_joints_used_twice_is_solved_once(tmp_path):
     np.testing.assert_allclose(robot.fk_batch(hint[None])[0], flange, atol=1e-9)
     assert point.branch == robot.branch(hint)
     assert [back.program.resolve(ins.target) for ins in back.program.instructions[:2]] == [point, point]
+
+
+def test_a_horizontal_tool_axis_away_from_the_singularity_is_solved_in_the_batch(ur5e):
+    # axis 6 normal to axis 1 is needed for the wrist singularity, not enough: such poses stay in the batch
+    from olp.robot.kinematics import axis_rotation
+
+    solver = ArmSolver(ur5e)
+    q = np.array([[0.4, -1.3, 1.4, -0.6, 0.9, 0.3], [-0.8, -1.9, 1.0, 0.4, -1.2, 2.0]])
+    mats = ur5e.fk_batch(q)
+    for m in mats:  # the orientation turned until axis 6 is horizontal (in the plane normal to axis 1)
+        axis6 = m[:3, :3] @ ur5e.ur.axis6_in_flange
+        vertical = ur5e.ur.a[0]
+        level = axis6 - (axis6 @ vertical) * vertical
+        level /= np.linalg.norm(level)
+        turn = np.cross(axis6, level)
+        m[:3, :3] = axis_rotation(turn / np.linalg.norm(turn), np.arcsin(np.linalg.norm(turn))) @ m[:3, :3]
+        assert abs((m[:3, :3] @ ur5e.ur.axis6_in_flange) @ vertical) < 1e-12
+    seeds = q + 0.01
+    cands = solver.candidates(mats, np.zeros(len(q)))
+    assert not cands.singular.any()
+    batch = solver.select(cands, seeds, Constraints(np.full(len(q), ANY)))
+    assert batch[1].all()
+    assert_same(batch, one_by_one(solver, mats, seeds, np.full(len(q), ANY)), seeds)
