@@ -13,6 +13,8 @@ from scipy.interpolate import CubicSpline, PPoly
 from scipy.linalg import LinAlgError
 from scipy.linalg.lapack import dgtsv
 
+from olp.robot import native
+
 
 def hermite_coefficients(p_start, p_target, v_start, v_target, t_e: float):
     """Lecture 10.3.5: p(t) = a3 t^3 + a2 t^2 + a1 t + a0 from the end points and velocities."""
@@ -133,6 +135,20 @@ def joined_spline(x, y, slopes: dict[int, np.ndarray]) -> PPoly:
     tridiagonal solve for all pieces and dimensions (Hermite form: the unknowns are the slopes).
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    n = len(x)
+    kernel = native.kernel
+    if kernel is not None and y.ndim == 2 and n >= 2 and len(y) == n:  # the same numbers, compiled
+        c = np.empty((4, n - 1, y.shape[1]))
+        given = np.array([np.asarray(v, dtype=float) for v in slopes.values()]).reshape(len(slopes), y.shape[1])
+        if kernel.joined_spline(np.ascontiguousarray(x), np.ascontiguousarray(y), np.array(list(slopes), dtype=float),
+                                np.ascontiguousarray(given), c):
+            raise LinAlgError("singular matrix")
+        return PPoly.construct_fast(c, x)
+    return _joined_spline(x, y, slopes)
+
+
+def _joined_spline(x, y, slopes) -> PPoly:
+    """joined_spline in numpy: the reference of the compiled one (native.kernel.joined_spline)."""
     n = len(x)
     h = np.diff(x)
     delta = np.diff(y, axis=0) / h[:, None]

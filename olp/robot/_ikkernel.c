@@ -1842,6 +1842,156 @@ done:
     return result;
 }
 
+/* -- the joined cubic spline (olp.motion.curves.joined_spline) ------------------------------------- */
+
+/* joined_spline's slope at an end sample j from it and its two neighbours (curves._end_slope) */
+static void end_slope(const double *x, const double *y, Py_ssize_t n, Py_ssize_t d, Py_ssize_t j, double *out)
+{
+    if (n == 2) {
+        for (Py_ssize_t k = 0; k < d; k++)
+            out[k] = (y[d + k] - y[k]) / (x[1] - x[0]);
+        return;
+    }
+    const Py_ssize_t k0 = j, k1 = j ? j - 1 : 1, k2 = j ? j - 2 : 2;
+    const double h1 = x[k1] - x[k0], h2 = x[k2] - x[k1];
+    const double a = -(2 * h1 + h2) / (h1 * (h1 + h2)), b = (h1 + h2) / (h1 * h2), c = h1 / (h2 * (h1 + h2));
+    for (Py_ssize_t k = 0; k < d; k++)
+        out[k] = a * y[k0 * d + k] + b * y[k1 * d + k] - c * y[k2 * d + k];
+}
+
+/* joined_spline(x, y, fixed, slopes, coefficients): curves.joined_spline's pieces for x (n,) and y
+ * (n, d): the knots `fixed` (k,) (as floats) clamped to `slopes` (k, d), the ends without one to
+ * _end_slope's, C2 elsewhere; the slopes from LAPACK's gtsv (reference DGTSV: partial pivoting, the
+ * same operations), coefficients (4, n - 1, d) written as the numpy code makes them. Returns 0, or
+ * the (1-based) row where gtsv meets a zero pivot. */
+static PyObject *joined_spline(PyObject *self, PyObject *args)
+{
+    Py_buffer views[5];
+    if (float_buffers(args, views, 5, 1, "joined_spline") < 0)
+        return NULL;
+    PyObject *result = NULL;
+    double *work = NULL;
+    const Py_ssize_t sz = sizeof(double), n = views[0].len / sz, nk = views[2].len / sz;
+    const Py_ssize_t d = n > 0 ? views[1].len / (n * sz) : 0;
+    if (n < 2 || d < 1 || views[1].len != n * d * sz || views[3].len != nk * d * sz ||
+        views[4].len != 4 * (n - 1) * d * sz) {
+        PyErr_SetString(PyExc_ValueError, "joined_spline: float64 (n,), (n,d), (k,), (k,d), (4,n-1,d) expected");
+        goto done;
+    }
+    const double *x = views[0].buf, *y = views[1].buf, *fixed = views[2].buf, *given = views[3].buf;
+    double *c = views[4].buf;
+    /* h, delta, the bands (dl, dm, du: gtsv's), the right-hand sides (n, d) and the slopes m */
+    work = calloc((size_t)(n * 4 + n * d * 3 + d), sizeof(double));
+    if (!work) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    double *h = work, *dl = h + n, *dm = dl + n, *du = dm + n, *delta = du + n, *m = delta + n * d, *end = m + n * d;
+    unsigned char *is_fixed = (unsigned char *)(end + d); /* n bytes in the room of the last n * d doubles */
+    memset(is_fixed, 0, (size_t)n);
+    for (Py_ssize_t i = 0; i + 1 < n; i++) {
+        h[i] = x[i + 1] - x[i];
+        for (Py_ssize_t k = 0; k < d; k++)
+            delta[i * d + k] = (y[(i + 1) * d + k] - y[i * d + k]) / h[i];
+    }
+    for (Py_ssize_t i = 1; i + 1 < n; i++) {
+        dm[i] = 2.0 * (h[i - 1] + h[i]);
+        du[i] = h[i - 1]; /* the coefficient of m_i+1 in row i */
+        dl[i - 1] = h[i]; /* of m_i-1 in row i */
+        for (Py_ssize_t k = 0; k < d; k++)
+            m[i * d + k] = 3.0 * (h[i] * delta[(i - 1) * d + k] + h[i - 1] * delta[i * d + k]);
+    }
+    for (Py_ssize_t f = 0; f < nk; f++) { /* a given slope: the row becomes m_j = slope */
+        const Py_ssize_t j = (Py_ssize_t)fixed[f];
+        if (j < 0 || j >= n || (double)j != fixed[f]) {
+            PyErr_SetString(PyExc_ValueError, "joined_spline: knot index out of range");
+            goto done;
+        }
+        is_fixed[j] = 1;
+        dm[j] = 1.0;
+        if (j + 1 < n)
+            du[j] = 0.0;
+        if (j >= 1)
+            dl[j - 1] = 0.0;
+        memcpy(m + j * d, given + f * d, d * sz);
+    }
+    for (int e = 0; e < 2; e++) { /* the ends without a slope: estimated from three samples */
+        const Py_ssize_t j = e ? n - 1 : 0;
+        if (is_fixed[j])
+            continue;
+        end_slope(x, y, n, d, j, end);
+        dm[j] = 1.0;
+        if (j + 1 < n)
+            du[j] = 0.0;
+        if (j >= 1)
+            dl[j - 1] = 0.0;
+        memcpy(m + j * d, end, d * sz);
+    }
+    Py_ssize_t info = 0;
+    if (n > 2) { /* DGTSV, the elimination with partial pivoting and the back substitution, for all d columns */
+        for (Py_ssize_t i = 0; i + 1 < n && !info; i++) {
+            if (fabs(dm[i]) >= fabs(dl[i])) {
+                if (dm[i] != 0.0) {
+                    const double fact = dl[i] / dm[i];
+                    dm[i + 1] = dm[i + 1] - fact * du[i];
+                    for (Py_ssize_t k = 0; k < d; k++)
+                        m[(i + 1) * d + k] = m[(i + 1) * d + k] - fact * m[i * d + k];
+                }
+                else {
+                    info = i + 1;
+                }
+                if (i + 2 < n)
+                    dl[i] = 0.0;
+            }
+            else {
+                const double fact = dm[i] / dl[i];
+                dm[i] = dl[i];
+                const double temp = dm[i + 1];
+                dm[i + 1] = du[i] - fact * temp;
+                if (i + 2 < n) {
+                    dl[i] = du[i + 1];
+                    du[i + 1] = -fact * dl[i];
+                }
+                du[i] = temp;
+                for (Py_ssize_t k = 0; k < d; k++) {
+                    const double t = m[i * d + k];
+                    m[i * d + k] = m[(i + 1) * d + k];
+                    m[(i + 1) * d + k] = t - fact * m[(i + 1) * d + k];
+                }
+            }
+        }
+        if (!info && dm[n - 1] == 0.0)
+            info = n;
+        if (info) {
+            result = PyLong_FromSsize_t(info);
+            goto done;
+        }
+        for (Py_ssize_t k = 0; k < d; k++) {
+            m[(n - 1) * d + k] = m[(n - 1) * d + k] / dm[n - 1];
+            m[(n - 2) * d + k] = (m[(n - 2) * d + k] - du[n - 2] * m[(n - 1) * d + k]) / dm[n - 2];
+            for (Py_ssize_t i = n - 3; i >= 0; i--)
+                m[i * d + k] = (m[i * d + k] - du[i] * m[(i + 1) * d + k] - dl[i] * m[(i + 2) * d + k]) / dm[i];
+        }
+    }
+    const Py_ssize_t p = (n - 1) * d;
+    for (Py_ssize_t i = 0; i + 1 < n; i++) {
+        const double hi = h[i], h2 = hi * hi;
+        for (Py_ssize_t k = 0; k < d; k++) {
+            const Py_ssize_t e = i * d + k;
+            const double m0 = m[e], m1 = m[e + d], dt = delta[e];
+            c[e] = (m0 + m1 - 2.0 * dt) / h2;
+            c[p + e] = (3.0 * dt - 2.0 * m0 - m1) / hi;
+            c[2 * p + e] = m0;
+            c[3 * p + e] = y[e];
+        }
+    }
+    result = PyLong_FromLong(0);
+done:
+    free(work);
+    release_buffers(views, 5);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"kernel", (PyCFunction)(void (*)(void))make_kernel, METH_VARARGS | METH_KEYWORDS,
      "kernel(constants, axes=None, flip_sign=1.0, flip_offset=0.0, arm_bits=None, labels=None): the "
@@ -1873,6 +2023,9 @@ static PyMethodDef methods[] = {
     {"path_check", path_check, METH_VARARGS,
      "path_check(q, origins, axes, flange, params, lower, upper, measures): batch.singularity_measures into measures "
      "and tracking._check's first jump and limit sample."},
+    {"joined_spline", joined_spline, METH_VARARGS,
+     "joined_spline(x, y, fixed, slopes, coefficients): curves.joined_spline's pieces into coefficients; 0, or "
+     "gtsv's zero pivot row."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -1,7 +1,9 @@
-"""The compiled parts of olp.motion.tracking against their numpy references: the track along one
-branch of the batch IK's answers (native.kernel.follow_track against tracking._track: the same
-joints bit for bit, the same problems), on random answers with samples out of reach, branch changes
-and steps across the half turn, and on paths of a library robot."""
+"""The compiled parts of planning against their numpy references: the track along one branch of the
+batch IK's answers (native.kernel.follow_track against tracking._track: the same joints bit for bit,
+the same problems; random answers with samples out of reach, branch changes, steps across the half
+turn, and a library robot's path), the path check (batch.path_check: the measures within 1e-12, the
+same problems) and the joined spline (native.kernel.joined_spline: curves._joined_spline's
+coefficients bit for bit)."""
 
 from __future__ import annotations
 
@@ -101,3 +103,21 @@ def test_path_check_compiled_is_the_numpy_check(data):
     finally:
         native.kernel = COMPILED
     assert [(i, k, type(e), e.message) for i, k, e in compiled] == [(i, k, type(e), e.message) for i, k, e in python]
+
+
+@needs_kernel
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 40), d=st.sampled_from([1, 3, 6]),
+       scale=st.sampled_from([1e-3, 1.0, 10.0]), knots=st.integers(0, 5))
+def test_joined_spline_compiled_is_the_numpy_spline(seed, n, d, scale, knots):
+    """native.kernel.joined_spline (gtsv's elimination with its row interchanges, the ends' slopes, the
+    coefficients) gives curves._joined_spline's coefficients bit for bit."""
+    from olp.motion import curves
+
+    rng = np.random.default_rng(seed)
+    x = np.cumsum(rng.uniform(1e-3, 1.0, n)) * scale
+    y = np.cumsum(rng.normal(size=(n, d)), axis=0)
+    slopes = {int(j): rng.normal(size=d) for j in rng.choice(n, size=min(knots, n), replace=False)}
+    compiled, python = curves.joined_spline(x, y, slopes), curves._joined_spline(x, y, slopes)
+    assert np.array_equal(compiled.c, python.c) and np.array_equal(np.signbit(compiled.c), np.signbit(python.c))
+    assert np.array_equal(compiled.x, python.x)
