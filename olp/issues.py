@@ -138,7 +138,10 @@ def check_kind(kind) -> str:
                      "own kind is its plugin name, a dot and a snake_case name ('acme.some_kind')")
 
 
-@dataclass(frozen=True)
+_NO_DETAILS = object()
+
+
+@dataclass(frozen=True, init=False)
 class Issue:
     severity: str
     kind: str
@@ -151,10 +154,19 @@ class Issue:
     links: tuple[str | None, ...] = ()
     details: Mapping[str, Any] = field(default_factory=dict, compare=False)
 
-    def __post_init__(self) -> None:
-        if self.severity not in SEVERITIES:
-            raise ValueError(f"severity must be one of {SEVERITIES}, not {self.severity!r}")
-        check_kind(self.kind)
+    def __init__(self, severity: str, kind: str, message: str, instruction: int | None = None, *,
+                 time: float | None = None, source: Any = None, bodies: tuple[str, ...] = (),
+                 links: tuple[str | None, ...] = (), details: Mapping[str, Any] = _NO_DETAILS) -> None:
+        """The dataclass's fields, checked (severity, kind); written straight into the instance's
+        dict (an export builds thousands of issues: the frozen dataclass's own __init__ sets each
+        field through object.__setattr__)."""
+        if severity not in SEVERITIES:
+            raise ValueError(f"severity must be one of {SEVERITIES}, not {severity!r}")
+        if kind not in KINDS:
+            check_kind(kind)
+        self.__dict__.update(severity=severity, kind=kind, message=message, instruction=instruction, time=time,
+                             source=source, bodies=bodies, links=links,
+                             details={} if details is _NO_DETAILS else details)
 
     @property
     def where(self) -> str:

@@ -358,3 +358,23 @@ def test_issue_takes_every_kind_and_a_plugins_own_kinds():
         assert Issue("info", kind, "m").kind == kind
     assert Issue("info", "acme.weld_schedule", "m").kind == "acme.weld_schedule"
     assert Issue("info", "fixture_csv.checked", "m").kind == "fixture_csv.checked"
+
+
+def test_an_issue_is_a_frozen_value_with_its_defaults_and_checks():
+    import dataclasses
+
+    from olp.issues import Issue
+
+    a = Issue("warning", "clipped", "too big", 3, source="p.script:4")
+    assert (a.time, a.bodies, a.links, a.details) == (None, (), (), {})
+    assert a == Issue("warning", "clipped", "too big", 3, source="p.script:4", details={"x": 1})  # details not compared
+    assert hash(a) == hash(Issue("warning", "clipped", "too big", 3, source="p.script:4"))
+    assert str(dataclasses.replace(a, message="other")) == "p.script:4: warning: other"
+    assert Issue("info", "split", "m").details is not Issue("info", "split", "m").details
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        a.kind = "reach"
+    with pytest.raises(ValueError, match="severity"):
+        Issue("fatal", "reach", "m")
+    with pytest.raises(ValueError, match="unknown issue kind"):
+        Issue("error", "no_such_kind", "m")
+    assert Issue("info", "acme.own_kind", "m").kind == "acme.own_kind"

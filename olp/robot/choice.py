@@ -133,14 +133,25 @@ def nearest(q: np.ndarray, ok: np.ndarray, code: np.ndarray, deg, seeds: np.ndar
     """Per point the allowed solution nearest its seed. q (N, B, dof, K): every branch's values with
     each whole turn, ok (N, B, dof, K): inside the limits, code (N, B): the branch codes, deg: the
     controller's axis values of q (an array or a function giving it, called only for flag
-    constraints), seeds (N, dof). (q (N, dof), found (N,), code (N,))."""
+    constraints), seeds (N, dof). (q (N, dof), found (N,), code (N,)).
+
+    The turns are compared one at a time (a later turn replaces the pick only if strictly nearer:
+    the first of equal gaps, as argmin over them), on (N, B, dof) numbers instead of indexing the
+    (N, B, dof, K) ones."""
     allowed = ok
     if constraints.sign is not None or constraints.quadrant is not None or constraints.turn is not None:
         allowed = ok & constraints.axes_allow(deg() if callable(deg) else deg, "turns")
-    gap = np.where(allowed, np.abs(q - seeds[:, None, :, None]), np.inf)
-    turn = np.argmin(gap, axis=-1)  # (N, B, dof)
-    best_gap = np.take_along_axis(gap, turn[..., None], axis=-1)[..., 0]
-    picked = np.take_along_axis(q, turn[..., None], axis=-1)[..., 0]
+    s = seeds[:, None, :]
+    best_gap = np.abs(q[..., 0] - s)
+    best_gap[~allowed[..., 0]] = np.inf
+    picked = q[..., 0].copy()
+    for k in range(1, q.shape[-1]):
+        qk = q[..., k]
+        gap = np.abs(qk - s)
+        nearer = gap < best_gap
+        nearer &= allowed[..., k]
+        np.copyto(best_gap, gap, where=nearer)
+        np.copyto(picked, qk, where=nearer)
     cost = np.sum(best_gap**2, axis=-1)  # inf if an axis has no allowed turn
     cost = np.where(constraints.branch_allows(code), cost, np.inf)
     best = np.argmin(cost, axis=-1)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from olp.post.kinematics import ArmSolver
 from olp.robot import choice
@@ -122,3 +124,34 @@ def test_allows_one_gives_the_answers_of_allows():
                      Branch.of_code(int(rng.integers(0, 8))), None):
             one = choice.allows_one(choice.rules_of(want, 6), code, deg.tolist())
             assert one == bool(choice.allows(choice.Constraints.of(want, 6), [[code]], deg[None, None])[0, 0])
+
+
+def _nearest_by_argmin(q, ok, code, seeds, constraints):
+    """choice.nearest as one argmin over the turns (what it was written as): the reference."""
+    gap = np.where(ok, np.abs(q - seeds[:, None, :, None]), np.inf)
+    turn = np.argmin(gap, axis=-1)
+    best_gap = np.take_along_axis(gap, turn[..., None], axis=-1)[..., 0]
+    picked = np.take_along_axis(q, turn[..., None], axis=-1)[..., 0]
+    cost = np.where(constraints.branch_allows(code), np.sum(best_gap**2, axis=-1), np.inf)
+    best = np.argmin(cost, axis=-1)
+    rows = np.arange(len(best))
+    return picked[rows, best], np.isfinite(cost[rows, best]), code[rows, best]
+
+
+@given(st.integers(0, 2**32 - 1), st.booleans())
+@settings(max_examples=60, deadline=None)
+def test_nearest_turn_by_turn_is_the_argmin_over_the_turns(seed, grid):
+    # values on a coarse grid make equal gaps (ties go to the first turn, then the first branch)
+    rng = np.random.default_rng(seed)
+    n, b, dof, k = 7, 8, 6, 3
+    q = rng.uniform(-7, 7, (n, b, dof, k))
+    seeds = rng.uniform(-4, 4, (n, dof))
+    if grid:
+        q, seeds = np.round(q), np.round(seeds)
+    ok = rng.random((n, b, dof, k)) < 0.8
+    code = rng.integers(0, 8, (n, b))
+    constraints = choice.Constraints(rng.choice([ANY, 0, 3], n))
+    got = choice.nearest(q, ok, code, None, seeds, constraints)
+    want = _nearest_by_argmin(q, ok, code, seeds, constraints)
+    for a, w in zip(got, want):
+        assert np.array_equal(a, w)
