@@ -407,13 +407,20 @@ def walk(body, path: tuple = ()):
             yield from walk(inner, here + (name,))
 
 
+_PLAIN_TARGETS = frozenset((PointRef, CartesianTarget, JointTarget))  # targets that are no Offset
+
+
 def is_structured(program) -> bool:
     """True when a program uses anything beyond format 1 (then it is saved as format 2)."""
     if program.routines or program.variables or program.globals or program.scenarios:
         return True
     from olp.program.instructions import targets_of
 
+    plain = _PLAIN_TARGETS
     for s in program.instructions:  # a plain loop: an export asks this of 10,000-move programs
+        kind = type(s)
+        if (kind is Ptp or kind is Lin) and type(s.target) in plain:  # the usual move, by exact types
+            continue
         if isinstance(s, CONTROL):
             return True
         if isinstance(s, MOVES):
