@@ -820,6 +820,14 @@ static double py_clip1(double x)
     return m > -1.0 ? m : -1.0;         /* max(-1.0, ...) */
 }
 
+/* wrap(a), without fmod where a + pi already lies in (0, 2 pi): fmod of a value within its divisor
+ * is that value (exactly), so the answer is the same number; the UR closed form's angles mostly do */
+static double wrap_quick(double a)
+{
+    const double x = a + PI;
+    return x > 0.0 && x < TWO_PI ? x - PI : wrap(a);
+}
+
 /* ik_ur.solve for one pose (m: the 4x4's first three rows), the same operations in the same order */
 static int ur_solve_one(const double *c, const double *m, double q6_hint, int *index_out, double (*q_out)[DOF])
 {
@@ -892,7 +900,7 @@ static int ur_solve_one(const double *c, const double *m, double q6_hint, int *i
                                        signs[2] * (phi - theta2 - theta3), q5, q6};
                 index_out[n] = (k1 * 2 + k5) * 2 + k3;
                 for (int j = 0; j < DOF; j++)
-                    q_out[n][j] = wrap(q[j]);
+                    q_out[n][j] = wrap_quick(q[j]);
                 n++;
             }
         }
