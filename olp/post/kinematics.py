@@ -53,11 +53,14 @@ class Candidates:
             q, _ = ik_opw.solve_batch(robot.opw, matrices, hint)  # (N, 8, 6), NaN = unreachable
         else:
             q, _ = ik_ur.solve_batch(robot.ur, matrices, hint)
-        turned = q[..., None] + solver.turns  # (N, 8, 6, K)
-        lower, upper, low, high = solver._bounds
-        self.ok = turned >= low  # within the limits widened by LIMIT_TOL (NaN compares False)
-        self.ok &= turned <= high
-        self.q = np.clip(turned, lower, upper, out=turned)
+        # (N, 8, 6, K) views of turn-major arrays: a turn's (N, 8, 6) values are contiguous (choice.nearest
+        # takes the turns one at a time)
+        turned = np.add(q[None], solver.turns[:, None, None, None])  # (K, N, 8, 6)
+        lower, upper, low, high = solver._bounds_by_turn
+        ok = turned >= low  # within the limits widened by LIMIT_TOL (NaN compares False)
+        ok &= turned <= high
+        self.ok = ok.transpose(1, 2, 3, 0)
+        self.q = np.clip(turned, lower, upper, out=turned).transpose(1, 2, 3, 0)
         self._solver = solver
         self._deg = None
         if robot.opw is not None:
@@ -163,8 +166,8 @@ class ArmSolver:
         low = int(np.ceil((self.lower.min() - np.pi) / (2 * np.pi) - 1e-9))
         high = int(np.floor((self.upper.max() + np.pi) / (2 * np.pi) + 1e-9))
         self.turns = 2.0 * np.pi * np.arange(min(low, 0), max(high, 0) + 1)
-        limits = self.lower[None, None, :, None], self.upper[None, None, :, None]
-        self._bounds = (*limits, limits[0] - LIMIT_TOL, limits[1] + LIMIT_TOL)  # shaped for (N, 8, dof, K)
+        limits = self.lower[None, None, None, :], self.upper[None, None, None, :]
+        self._bounds_by_turn = (*limits, limits[0] - LIMIT_TOL, limits[1] + LIMIT_TOL)  # shaped for (K, N, 8, dof)
 
     def candidates(self, matrices: np.ndarray, hint=None) -> Candidates:
         """Every solution of (N, 4, 4) flange poses; `hint` (N,): the value of axis `hint_axis` the

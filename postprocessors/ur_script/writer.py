@@ -75,6 +75,8 @@ class UrWriter:
         self._placed_at_origin = self.base == self.base.identity()
         self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
         self._heads: dict[tuple, list[str]] = {}  # a move's (kind, acceleration, speed) -> its a= and v=
+        self._args_text: dict[tuple, str] = {}  # a path move's (acceleration, speed, radius) -> its arguments
+        self._at = solution._at  # (instruction, slot) -> its TargetSolution
         self._end_room = {i: room[-1] for i, room in self.blend_room.items() if -1 in room}  # at moves' ends
         dof = self.robot.dof
         simulated = [t for t in solution.items if t.joints_sim is not None and len(t.joints_sim) == dof]
@@ -122,6 +124,10 @@ class UrWriter:
         return self.lines
 
     def add(self, template: str, note: str = "", **fields) -> None:
+        self._put(template, note, fields)
+
+    def _put(self, template: str, note: str, fields: dict) -> None:
+        """add() with the fields as one dict."""
         text = self.templates.fill(template, fields)
         if not text:
             return
@@ -156,11 +162,11 @@ class UrWriter:
 
     @emit.register
     def _(self, ins: Lin, i: int) -> None:
-        item = self.solution.at(i, 0)
+        item = self._at[(i, 0)]
         if ins.tool != self.tcp:
             self._set_tool(ins.tool)
         target, note = self._pose_target(item)
-        self.add("movel", note, target=target, args=", ".join(self._path_args(ins, i, ins.zone)))
+        self._put("movel", note, {"target": target, "args": self._path_text(ins, i, ins.zone)})
 
     @emit.register
     def _(self, ins: Circ, i: int) -> None:
@@ -228,19 +234,34 @@ class UrWriter:
                 + [f"v={data.num(ins.speed)}"]
         return head + (self._blend(i, zone) if check else self._radius(zone))
 
+    def _path_text(self, ins, i: int, zone) -> str:
+        """", ".join(_path_args(ins, i, zone)): the text kept per acceleration, speed and written
+        radius (equal values, equal text), the radius checked at each move."""
+        if zone is not None and zone > self._end_room.get(i, math.inf):
+            zone = self._clipped(i, zone)
+        key = (ins.acceleration, ins.speed, zone)
+        text = self._args_text.get(key)
+        if text is None:
+            text = self._args_text[key] = ", ".join(self._path_args(ins, i, zone, check=False))
+        return text
+
     def _blend(self, i: int, zone) -> list[str]:
         """r= for a blend, at most half the shorter of the moves before and after (the controller
         refuses larger ones): a larger zone is written as that half, with a warning."""
         if zone is None:
             return []
-        room = self._end_room.get(i, math.inf)
-        if zone > room:
-            written = math.floor(room * 1e6) / 1e6
-            self._issue("warning", "clipped", f"{label(self.program, i)}: a blend radius of {zone * 1000:g} mm is "
-                        f"more than half the move before or after it ({room * 2000:.3f} mm); the controller refuses "
-                        f"it, so r={written:g} m is written: shorten the zone")
-            zone = written
+        if zone > self._end_room.get(i, math.inf):
+            zone = self._clipped(i, zone)
         return self._radius(zone)
+
+    def _clipped(self, i: int, zone: float) -> float:
+        """The radius written for a zone larger than the room at the end of move `i`, with a warning."""
+        room = self._end_room[i]
+        written = math.floor(room * 1e6) / 1e6
+        self._issue("warning", "clipped", f"{label(self.program, i)}: a blend radius of {zone * 1000:g} mm is "
+                    f"more than half the move before or after it ({room * 2000:.3f} mm); the controller refuses "
+                    f"it, so r={written:g} m is written: shorten the zone")
+        return written
 
     @staticmethod
     def _radius(zone) -> list[str]:
