@@ -75,7 +75,7 @@ class UrWriter:
         self._placed_at_origin = self.base == self.base.identity()
         self._features: dict[str, tuple[str, str]] = {}  # frame -> what a pose in it is wrapped in
         self._heads: dict[tuple, list[str]] = {}  # a move's (kind, acceleration, speed) -> its a= and v=
-        self._args_text: dict[tuple, str] = {}  # a path move's (acceleration, speed, radius) -> its arguments
+        self._args_text: dict[tuple, str] = {}  # a move's (kind, acceleration, speed, radius) -> its arguments
         self._at = solution._at  # (instruction, slot) -> its TargetSolution
         self._end_room = {i: room[-1] for i, room in self.blend_room.items() if -1 in room}  # at moves' ends
         dof = self.robot.dof
@@ -146,19 +146,20 @@ class UrWriter:
 
     @emit.register
     def _(self, ins: Ptp, i: int) -> None:
-        item = self.solution.at(i, 0)
+        item = self._at[(i, 0)]
         if ins.tool != self.tcp:
             self._set_tool(ins.tool)
-        key = ("ptp", ins.acceleration, ins.speed)  # (equal values, equal text: made once)
-        head = self._heads.get(key)
-        if head is None:
-            head = self._heads[key] = ([] if ins.acceleration is None else
-                                       [f"a={data.num(ins.acceleration * self.full_acc)}"]) \
-                + [f"v={data.num(ins.speed * self.full_speed)}"]
         zone = ins.zone if ins.zone_fraction is None else ins.zone_fraction * float(self.settings["ptp_zone_full"])
-        args = head + self._blend(i, zone)
+        if zone is not None and zone > self._end_room.get(i, math.inf):
+            zone = self._clipped(i, zone)
+        key = ("ptp", ins.acceleration, ins.speed, zone)  # (equal values, equal text: made once)
+        args = self._args_text.get(key)
+        if args is None:
+            head = ([] if ins.acceleration is None else [f"a={data.num(ins.acceleration * self.full_acc)}"]) \
+                + [f"v={data.num(ins.speed * self.full_speed)}"]
+            args = self._args_text[key] = ", ".join(head + self._radius(zone))
         target, note = self._joint_target(item)
-        self.add("movej", note, target=target, args=", ".join(args))
+        self._put("movej", note, {"target": target, "args": args})
 
     @emit.register
     def _(self, ins: Lin, i: int) -> None:
@@ -170,13 +171,14 @@ class UrWriter:
 
     @emit.register
     def _(self, ins: Circ, i: int) -> None:
-        via, item = self.solution.at(i, 0), self.solution.at(i, 1)
+        via, item = self._at[(i, 0)], self._at[(i, 1)]
         self._set_tool(ins.tool)
         via_text, via_note = self._pose_target(via)
         target, note = self._pose_target(item)
         notes = " ".join(n for n in (via_note.replace("q=", "via_q=", 1), note) if n)
-        self.add("movec", notes, via=via_text, target=target,
-                 args=", ".join(self._path_args(ins, i, ins.zone) + ["mode=0"]))
+        # (the arguments start with v=: joined with mode=0 as one list)
+        self._put("movec", notes, {"via": via_text, "target": target,
+                                   "args": self._path_text(ins, i, ins.zone) + ", mode=0"})
 
     @emit.register
     def _(self, ins: Spline, i: int) -> None:
@@ -239,7 +241,7 @@ class UrWriter:
         radius (equal values, equal text), the radius checked at each move."""
         if zone is not None and zone > self._end_room.get(i, math.inf):
             zone = self._clipped(i, zone)
-        key = (ins.acceleration, ins.speed, zone)
+        key = ("path", ins.acceleration, ins.speed, zone)
         text = self._args_text.get(key)
         if text is None:
             text = self._args_text[key] = ", ".join(self._path_args(ins, i, zone, check=False))
