@@ -164,9 +164,11 @@ class Issue:
             raise ValueError(f"severity must be one of {SEVERITIES}, not {severity!r}")
         if kind not in KINDS:
             check_kind(kind)
-        self.__dict__.update(severity=severity, kind=kind, message=message, instruction=instruction, time=time,
-                             source=source, bodies=bodies, links=links,
-                             details={} if details is _NO_DETAILS else details)
+        fields = self.__dict__
+        fields["severity"], fields["kind"], fields["message"] = severity, kind, message
+        fields["instruction"] = instruction
+        fields["time"], fields["source"], fields["bodies"], fields["links"] = time, source, bodies, links
+        fields["details"] = {} if details is _NO_DETAILS else details
 
     @property
     def where(self) -> str:

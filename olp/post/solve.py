@@ -11,6 +11,7 @@ from that last solution, i.e. from exactly the numbers the controller reads: an 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from operator import attrgetter
 from typing import Protocol
 
 import numpy as np
@@ -68,6 +69,9 @@ class TargetSolution:
         return self.pose is not None
 
 
+_index_and_slot = attrgetter("index", "slot")
+
+
 @dataclass
 class Solution:
     robot: object
@@ -77,7 +81,7 @@ class Solution:
     external_axes: tuple = ()  # olp.cell.kinematics.ExternalAxis of the robot: E1.. with their units
 
     def __post_init__(self) -> None:
-        self._at = {(t.index, t.slot): t for t in self.items}
+        self._at = dict(zip(map(_index_and_slot, self.items), self.items))
 
     def at(self, index: int, slot: int = -1) -> TargetSolution:
         if slot < 0:
