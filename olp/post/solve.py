@@ -518,16 +518,17 @@ def _solve_written(program, at: _Mechanisms, solver, codec, cart, positions, qua
     written = codec.decode(numbers)
     flange = at.flanges(cart, written)
     home = solver.robot.home
-    known, seeds, wanted = [], [], []  # per point: simulated, the seed, the wanted code
+    seeds, wanted = [], []  # per point: the seed (None: not simulated), the wanted code
     for t in cart:
         q = t.joints_sim
-        if q is None:
-            known.append(False), seeds.append(home), wanted.append(ANY)
-            continue
-        if t.code is None:  # a joint target on a path move
+        if q is not None and t.code is None:  # a joint target on a path move
             t.code = branch_code(solver.robot.branch(q))
-        known.append(True), seeds.append(q), wanted.append(t.code)
-    sim, seeds, wanted = np.array(known, dtype=bool), np.array(seeds, dtype=float), np.array(wanted)
+        seeds.append(q), wanted.append(t.code)
+    sim = np.array([q is not None for q in seeds], dtype=bool)
+    if not sim.all():
+        seeds = [home if q is None else q for q in seeds]
+        wanted = [code if simulated else ANY for simulated, code in zip(sim.tolist(), wanted)]
+    seeds, wanted = np.array(seeds, dtype=float), np.array(wanted)
     q, found, codes = solver.solve(flange, seeds, Constraints(wanted))
     good = sim & found
     flags = iter(solver.flags_batch(q[good], codes[good]))
