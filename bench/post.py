@@ -10,6 +10,10 @@ Robot.config_flags, as a straightforward post-processor would (measured on 1,000
 
     .venv/bin/python bench/post.py [--moves N] [--post NAME ...] [--no-structured]
 
+Each post-processor runs in a fresh process, as `olp export` does: in one process the objects the
+earlier exports leave (caches, the garbage collector's old generation) slowed the later ones by
+up to 2x (URScript 0.45 s alone, 0.89 s after the three others; the baseline 20 % too).
+
 Then a structured demo exported to several languages in one process: the scenarios are
 planned by the first export only.
 """
@@ -18,6 +22,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -108,6 +114,7 @@ def main() -> None:
                         help="skip the structured export (planned once, shared between languages)")
     parser.add_argument("--post", action="append", dest="posts", metavar="NAME",
                         help="only this post-processor (repeatable; default: all)")
+    parser.add_argument("--rows-only", action="store_true", help=argparse.SUPPRESS)  # one case, in a child
     args = parser.parse_args()
     cases = [
         ("kuka_arc_welding", "workpiece", "torch", [10, -80, 110, 20, 40, -30], "kuka_krl", ["inline", "plain"]),
@@ -115,10 +122,15 @@ def main() -> None:
         ("fanuc_conveyor", "conveyor", "gripper", [0, 10, -10, 0, -60, 0], "fanuc_tp", ["ls"]),
         ("ur_pick", "tray", "gripper", [10, -100, 80, -70, -90, 20], "ur_script", ["script"]),
     ]
-    print(f"{'post-processor':<18} {'moves':>6} {'export':>8} {'(cpu)':>7} {'goal':>5} {'fidelity':>9} "
-          f"{'import':>8} {'size':>8} {'baseline':>9} {'ratio':>7}")
-    for cell_name, frame, tool, start, post_name, styles in cases:
-        if args.posts and post_name not in args.posts:
+    chosen = [case for case in cases if not args.posts or case[4] in args.posts]
+    if not args.rows_only:
+        print(f"{'post-processor':<18} {'moves':>6} {'export':>8} {'(cpu)':>7} {'goal':>5} {'fidelity':>9} "
+              f"{'import':>8} {'size':>8} {'baseline':>9} {'ratio':>7}")
+    for cell_name, frame, tool, start, post_name, styles in chosen:
+        if len(chosen) > 1:  # each post in a fresh process, as `olp export` runs it (see the module text)
+            sys.stdout.flush()
+            subprocess.run([sys.executable, __file__, "--rows-only", "--no-structured", "--moves", str(args.moves),
+                            "--post", post_name], check=True)
             continue
         cell = load_cell(CELLS / cell_name)
         program = big_program(cell, frame, tool, start, args.moves)
@@ -138,6 +150,8 @@ def main() -> None:
             print(f"{post_name + ' ' + style:<18} {moves:>6} {t_export:7.3f}s {cpu_export:6.3f}s {goal:>5} "
                   f"{t_verify:8.3f}s {t_import:7.3f}s {size:6.2f}MB {t_base:8.2f}s {t_base / cpu_export:6.1f}x"
                   + (f"  ({len(errors)} errors: {errors[0]})" if errors else ""))
+    if args.rows_only:
+        return
     print(f"export: check + solve every point (batch IK, configuration flags from the written numbers) + text; "
           f"goal {GOAL_S:g} s per 10,000 moves;")
     print("best wall-clock time of 3 runs and the CPU time of that run (the goal holds on an idle machine).")
